@@ -1,0 +1,1 @@
+"""Example t2a plugin: a generator of stepped pyramids."""

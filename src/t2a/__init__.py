@@ -1,0 +1,112 @@
+"""t2a: text to robotic assembly.
+
+A sentence becomes a mesh, the mesh becomes structural cubes with numbered
+faces, a vision-language model (or an offline heuristic) picks the faces that
+need panels, and the result becomes a pick-and-place plan for a UR20 arm.
+
+Every public name is importable from here; stages load their heavy
+dependencies only when first used.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+from t2a.errors import (
+    AssignmentError,
+    BackendClashError,
+    BackendError,
+    DiscretizationError,
+    ExecutionError,
+    FeasibilityError,
+    GeneratorError,
+    MeshError,
+    PlanError,
+    PluginError,
+    PromptError,
+    ProviderError,
+    RenderError,
+    RunFolderError,
+    T2AError,
+    UnknownBackendError,
+)
+from t2a.models import (
+    AssemblyPlan,
+    Assignment,
+    Cell,
+    Component,
+    ComponentLibrary,
+    FaceRegion,
+    Gripper,
+    LabeledFaces,
+    Mesh,
+    VoxelGrid,
+)
+from t2a.plugins import (
+    get_assigner,
+    get_executor,
+    get_generator,
+    get_renderer,
+    get_vlm,
+    hookimpl,
+)
+
+__version__ = "0.1.0.dev0"
+
+#: Public names defined in modules that load on first use: name -> module.
+_LAZY: dict[str, str] = {}
+
+if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
+    pass
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 't2a' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
+
+
+__all__ = [
+    "AssemblyPlan",
+    "Assignment",
+    "AssignmentError",
+    "BackendClashError",
+    "BackendError",
+    "Cell",
+    "Component",
+    "ComponentLibrary",
+    "DiscretizationError",
+    "ExecutionError",
+    "FaceRegion",
+    "FeasibilityError",
+    "GeneratorError",
+    "Gripper",
+    "LabeledFaces",
+    "Mesh",
+    "MeshError",
+    "PlanError",
+    "PluginError",
+    "PromptError",
+    "ProviderError",
+    "RenderError",
+    "RunFolderError",
+    "T2AError",
+    "UnknownBackendError",
+    "VoxelGrid",
+    "__version__",
+    "get_assigner",
+    "get_executor",
+    "get_generator",
+    "get_renderer",
+    "get_vlm",
+    "hookimpl",
+    *_LAZY,
+]

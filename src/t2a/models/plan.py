@@ -1,0 +1,74 @@
+"""`AssemblyPlan`: components in build order, with the paper's lists C and T as views."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from t2a.models._base import Array, T2AModel
+from t2a.models.cell import Cell
+from t2a.models.directions import Direction
+from t2a.models.library import ComponentLibrary
+
+__all__ = ["AssemblyPlan", "Component"]
+
+_TYPE = {"structural": 0, "panel": 1}
+
+
+class Component(T2AModel):
+    """One component placed in the build frame.
+
+    ``pose`` is the component's own frame: ``(x, y, z, rx, ry, rz)`` in metres
+    and a rotation vector. For a panel, the frame's z axis is the panel normal
+    (pointing out of the face it covers). ``t`` is the paper's type (0
+    structural, 1 panel) and ``s`` its source (0 the S0 cube feeder, 1 the S1
+    panel stack). ``approach`` is the unit direction the component moves along
+    in its final approach (down for cubes and upward panels, against the
+    outward normal for panels on vertical faces).
+    """
+
+    kind: Literal["structural", "panel"]
+    t: Literal[0, 1]
+    s: Literal[0, 1]
+    pose: Annotated[np.ndarray, Array(np.float64, (6,))]
+    approach: Annotated[np.ndarray, Array(np.float64, (3,))]
+    voxel: tuple[int, int, int]
+    face: Direction | None = None
+    label: int | None = None
+
+    @model_validator(mode="after")
+    def _check(self) -> Component:
+        if self.t != _TYPE[self.kind]:
+            raise ValueError(f"a {self.kind} component has type t = {_TYPE[self.kind]}")
+        if abs(float(np.linalg.norm(self.approach)) - 1.0) > 1e-6:
+            raise ValueError("approach must be a unit vector")
+        if self.kind == "panel" and self.face is None:
+            raise ValueError("a panel names the voxel face it covers")
+        return self
+
+
+class AssemblyPlan(T2AModel):
+    """Components in build order, and the library and cell the plan was made for."""
+
+    components: tuple[Component, ...]
+    library: ComponentLibrary = Field(default_factory=ComponentLibrary)
+    cell: Cell = Field(default_factory=Cell)
+
+    @property
+    def coordinates(self) -> np.ndarray:
+        """The paper's C: (n, 6) poses in build order."""
+        if not self.components:
+            return np.zeros((0, 6))
+        return np.stack([c.pose for c in self.components])
+
+    @property
+    def types(self) -> np.ndarray:
+        """The paper's T: (n,) component types in build order (0 cube, 1 panel)."""
+        return np.array([c.t for c in self.components], dtype=np.int8)
+
+    @property
+    def sources(self) -> np.ndarray:
+        """(n,) source of each component (0 S0 feeder, 1 S1 stack)."""
+        return np.array([c.s for c in self.components], dtype=np.int8)

@@ -1,0 +1,28 @@
+"""Shared fixtures."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import t2a.plugins
+
+REPO = Path(__file__).resolve().parents[1]
+SHARED_MESHES = REPO.parent / "shared" / "meshes"
+
+
+@pytest.fixture
+def fresh_plugins(monkeypatch):
+    """A plugin registry loaded afresh for this test and reset afterwards."""
+    t2a.plugins.reset()
+    yield
+    t2a.plugins.reset()
+
+
+@pytest.fixture
+def shared_meshes() -> Path:
+    """The folder of real meshes shared with the project (skip when absent)."""
+    if not SHARED_MESHES.is_dir():
+        pytest.skip("../shared/meshes is not beside this checkout")
+    return SHARED_MESHES
