@@ -1,0 +1,1 @@
+"""Reasoning: which labeled faces get panels (VLM tasks, heuristic, baselines, feedback)."""
