@@ -11,7 +11,7 @@ dependencies only when first used.
 from __future__ import annotations
 
 import importlib
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from t2a.errors import (
     AssignmentError,
@@ -29,6 +29,7 @@ from t2a.errors import (
     RenderError,
     RunFolderError,
     T2AError,
+    T2AWarning,
     UnknownBackendError,
 )
 from t2a.models import (
@@ -56,10 +57,6 @@ __version__ = "0.1.0.dev0"
 
 #: Public names defined in modules that load on first use: name -> module.
 _LAZY: dict[str, str] = {}
-
-if TYPE_CHECKING:  # pragma: no cover - for type checkers and IDEs only
-    pass
-
 
 def __getattr__(name: str) -> Any:
     module = _LAZY.get(name)
@@ -99,6 +96,7 @@ __all__ = [
     "RenderError",
     "RunFolderError",
     "T2AError",
+    "T2AWarning",
     "UnknownBackendError",
     "VoxelGrid",
     "__version__",

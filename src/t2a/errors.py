@@ -25,6 +25,7 @@ __all__ = [
     "RenderError",
     "RunFolderError",
     "T2AError",
+    "T2AWarning",
     "UnknownBackendError",
 ]
 
@@ -110,3 +111,7 @@ class ExecutionError(BackendError):
 
 class RunFolderError(T2AError):
     """A run folder is missing, incomplete, or from an incompatible version."""
+
+
+class T2AWarning(UserWarning):
+    """Something worth a person's attention that did not stop the stage (islands dropped...)."""

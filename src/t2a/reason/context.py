@@ -41,7 +41,7 @@ class AssignContext:
     Attributes:
         prompt: the user's description of the object ("make me a chair").
         faces: the labeled faces the labels refer to.
-        grid: the voxel grid the faces were made from.
+        grid: the voxel grid the faces were made from (None when not at hand).
         mesh: the normalized mesh (None for a run loaded without it).
         component: component type to place; the paper uses ``"panel"``.
         previous: for feedback, the assignment being revised.
@@ -52,7 +52,7 @@ class AssignContext:
 
     prompt: str
     faces: LabeledFaces
-    grid: VoxelGrid
+    grid: VoxelGrid | None = None
     mesh: Mesh | None = None
     component: str = "panel"
     previous: Assignment | None = None
