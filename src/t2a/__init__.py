@@ -56,7 +56,10 @@ from t2a.plugins import (
 __version__ = "0.1.0.dev0"
 
 #: Public names defined in modules that load on first use: name -> module.
-_LAZY: dict[str, str] = {}
+_LAZY: dict[str, str] = {
+    # "public_name": "t2a.module.path",
+}
+
 
 def __getattr__(name: str) -> Any:
     module = _LAZY.get(name)

@@ -40,7 +40,9 @@ __all__ = [
 ]
 
 #: Modules of the built-in backends; each implements the hooks like any plugin.
-BUILTIN_PLUGINS: tuple[str, ...] = ()
+BUILTIN_PLUGINS: tuple[str, ...] = (
+    # "t2a.<package>.plugin",
+)
 
 BUILTIN = "built-in"
 _HOOKS = {kind: f"register_{kind}s" for kind in KINDS}
