@@ -1,0 +1,1 @@
+"""Evaluation: the paper's statistics from raw judgments, and the assigner benchmark."""
