@@ -106,6 +106,10 @@ def test_mcnemar_is_symmetric_and_bounded(b, c):
 
 
 def test_cli_stats_discordant(capsys):
+    assert main(["stats", "--paper"]) == 0
+    table = capsys.readouterr().out
+    assert "| VLM | 96.9 % | 100.0 % | 81.3 % | 100.0 % | 75.0 % | 90.6 % |" in table
+    assert "| Random | 0.0 % | 0.0 % | 0.0 % | 6.3 % | 6.3 % | 2.5 % |" in table
     assert main(["stats", "--discordant", "56", "7"]) == 0
     out = capsys.readouterr().out
     assert "38.11" in out and "36.57" in out

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from decimal import ROUND_HALF_UP, Decimal
 from typing import Any
 
 from t2a.errors import T2AError
@@ -48,11 +49,17 @@ def _tests_table(results: list[McNemarResult]) -> str:
     return "\n".join(lines)
 
 
+def _percent(rate: float) -> str:
+    """A rate as a percentage with one decimal, rounding halves up as the paper does."""
+    value = Decimal(repr(100 * rate)).quantize(Decimal("0.1"), rounding=ROUND_HALF_UP)
+    return f"{value} %"
+
+
 def _rates_table(rates: dict[str, dict[str, float]]) -> str:
     objects = [o for o in next(iter(rates.values())) if o != "mean"]
     lines = ["| method | " + " | ".join(objects) + " | mean |", "|---" * (len(objects) + 2) + "|"]
     for method, row in rates.items():
-        cells = [f"{100 * row.get(o, float('nan')):.1f} %" for o in [*objects, "mean"]]
+        cells = [_percent(row[o]) if o in row else "-" for o in [*objects, "mean"]]
         lines.append(f"| {method} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
