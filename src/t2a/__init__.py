@@ -58,6 +58,9 @@ __version__ = "0.1.0.dev0"
 #: Public names defined in modules that load on first use: name -> module.
 _LAZY: dict[str, str] = {
     # "public_name": "t2a.module.path",
+    "normalize": "t2a.discretize.normalize",
+    "voxelize": "t2a.discretize.voxelize",
+    "label_faces": "t2a.discretize.faces",
 }
 
 

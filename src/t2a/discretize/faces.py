@@ -1,0 +1,207 @@
+"""`label_faces`: the exterior voxel faces of a grid, merged into labeled coplanar regions.
+
+An exterior face is a face of an occupied cell whose neighbour across it is
+empty (or outside the grid). A region is a maximal set of exterior faces that
+point the same way, lie on one plane and are 4-connected within it (two faces
+connect when they share an edge). Every exterior face belongs to exactly one
+region. Reachability follows `t2a.discretize.reach`.
+
+Labels 1..N go to the reachable regions in this order: by direction ``+z``,
+``+x``, ``-x``, ``+y``, ``-y``; then by centroid height, top first; then by
+centroid y, then x, ascending. ``LabeledFaces.regions`` lists the labeled
+regions in label order, then the unreachable ones in the same order.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from scipy import ndimage
+
+from t2a.discretize.reach import (
+    DOWNWARD,
+    ENCLOSED,
+    INWARD,
+    approach_blocked,
+    approach_steps,
+    enclosed_voids,
+    exterior_faces,
+)
+from t2a.errors import DiscretizationError
+from t2a.models import DIRECTIONS, NORMALS, FaceRegion, LabeledFaces, VoxelGrid
+
+__all__ = ["DEFAULT_APPROACH_DISTANCE", "LABEL_ORDER", "label_faces"]
+
+#: Default approach distance, metres: the default `t2a.Cell` safe height.
+DEFAULT_APPROACH_DISTANCE = 0.15
+
+#: Direction ranks of the label order.
+LABEL_ORDER: tuple[str, ...] = ("+z", "+x", "-x", "+y", "-y", "-z")
+
+_ORDER_TEXT = "direction +z,+x,-x,+y,-y; centroid z descending; centroid y, x ascending"
+
+
+def _plane_structure(axis: int) -> np.ndarray:
+    """Connectivity structure that links faces 4-connected within planes normal to ``axis``."""
+    cross = ndimage.generate_binary_structure(2, 1)
+    structure = np.zeros((3, 3, 3), dtype=bool)
+    index: list[Any] = [slice(None)] * 3
+    index[axis] = 1
+    structure[tuple(index)] = cross
+    return structure
+
+
+def label_faces(
+    grid: VoxelGrid,
+    *,
+    approach_distance: float = DEFAULT_APPROACH_DISTANCE,
+    blocked_fraction: float = 0.5,
+) -> LabeledFaces:
+    """Merge the exterior faces of ``grid`` into coplanar regions and label the reachable ones.
+
+    Args:
+        grid: the voxel grid (any occupancy; it need not be one structure).
+        approach_distance: how far in front of a vertical face (metres, along
+            its outward normal) the panel's straight approach must be free of
+            the object; default 0.15 m, the default cell's safe height.
+        blocked_fraction: a vertical region is "inward-facing" when more than
+            this fraction of its faces have a blocked approach (default: half).
+
+    Returns:
+        `LabeledFaces` with every region, labels 1..N on the reachable ones
+        (order in the module docstring) and the options used.
+
+    Raises:
+        DiscretizationError: the grid has no cube, or an option is out of range.
+    """
+    if not isinstance(grid, VoxelGrid):
+        raise DiscretizationError(
+            f"label_faces needs a t2a.VoxelGrid (from t2a.voxelize), got {type(grid).__name__}"
+        )
+    if not (math.isfinite(approach_distance) and approach_distance >= 0):
+        raise DiscretizationError(
+            f"approach_distance must be a length in metres >= 0, got {approach_distance!r}"
+        )
+    if not (0 <= blocked_fraction < 1):
+        raise DiscretizationError(f"blocked_fraction must be in [0, 1), got {blocked_fraction!r}")
+    occ = np.asarray(grid.occupancy)
+    if not occ.any():
+        raise DiscretizationError("the grid has no cube: there are no faces to label")
+
+    pitch = grid.pitch
+    origin = np.asarray(grid.origin)
+    steps = approach_steps(pitch, approach_distance)
+    voids = np.pad(enclosed_voids(occ), 1)
+    part_names = grid.part_names
+    voxel_part = grid.voxel_part if grid.voxel_part is not None and part_names else None
+
+    found: list[dict[str, Any]] = []
+    for d, direction in enumerate(DIRECTIONS):
+        axis, sign = d // 2, int(NORMALS[d, d // 2])
+        ext = exterior_faces(occ, d)
+        labels, count = ndimage.label(ext, structure=_plane_structure(axis))
+        if count == 0:
+            continue
+        coords = np.nonzero(labels)
+        ids = labels[coords] - 1
+        order = np.argsort(ids, kind="stable")
+        sizes = np.bincount(ids, minlength=count)
+        faces = np.stack(coords, axis=1)[order].astype(np.int32)
+        groups = np.split(faces, np.cumsum(sizes)[:-1])
+        means = (
+            np.stack([np.bincount(ids, weights=c, minlength=count) for c in coords], axis=1)
+            / sizes[:, None]
+        )
+        centroids = origin + pitch * (means + 0.5 * NORMALS[d])
+        front = tuple(c + 1 + int(NORMALS[d, a]) for a, c in enumerate(coords))
+        enclosed = np.bincount(ids, weights=voids[front], minlength=count) > 0
+        if axis < 2:
+            blocked = approach_blocked(occ, d, steps)[coords]
+            share = np.bincount(ids, weights=blocked, minlength=count) / sizes
+        else:
+            share = np.zeros(count)
+        parts = _region_parts(ids, coords, voxel_part, part_names, count)
+        for r in range(count):
+            if enclosed[r]:
+                reason: str | None = ENCLOSED
+            elif direction == "-z":
+                reason = DOWNWARD
+            elif share[r] > blocked_fraction:
+                reason = INWARD
+            else:
+                reason = None
+            face_list = groups[r]
+            found.append(
+                {
+                    "direction": direction,
+                    "faces": face_list,
+                    "plane": float(origin[axis] + pitch * (face_list[0, axis] + 0.5 * sign)),
+                    "area": float(len(face_list) * pitch * pitch),
+                    "centroid": centroids[r],
+                    "parts": parts[r],
+                    "reason": reason,
+                }
+            )
+
+    found.sort(
+        key=lambda f: (
+            f["reason"] is not None,
+            LABEL_ORDER.index(f["direction"]),
+            -round(float(f["centroid"][2]) / pitch, 6),
+            round(float(f["centroid"][1]) / pitch, 6),
+            round(float(f["centroid"][0]) / pitch, 6),
+        )
+    )
+    regions = []
+    label = 0
+    for f in found:
+        reason = f.pop("reason")
+        if reason is None:
+            label += 1
+        regions.append(
+            FaceRegion(
+                label=label if reason is None else None,
+                reachable=reason is None,
+                reason=reason,
+                **f,
+            )
+        )
+    return LabeledFaces(
+        regions=tuple(regions),
+        pitch=pitch,
+        origin=origin,
+        grid_shape=grid.shape,
+        options={
+            "approach_distance": float(approach_distance),
+            "approach_steps": steps,
+            "blocked_fraction": float(blocked_fraction),
+            "label_order": _ORDER_TEXT,
+        },
+    )
+
+
+def _region_parts(
+    ids: np.ndarray,
+    coords: tuple[np.ndarray, ...],
+    voxel_part: np.ndarray | None,
+    part_names: tuple[str, ...],
+    count: int,
+) -> list[tuple[str, ...]]:
+    """Part names under each region, most faces first (ties by name)."""
+    out: list[tuple[str, ...]] = [() for _ in range(count)]
+    if voxel_part is None:
+        return out
+    part = voxel_part[coords].astype(np.int64)
+    named = part >= 0
+    if not named.any():
+        return out
+    n = len(part_names)
+    keys, hits = np.unique(ids[named] * n + part[named], return_counts=True)
+    region, which = keys // n, keys % n
+    order = np.lexsort((np.array(part_names, dtype=object)[which].astype(str), -hits, region))
+    collected: list[list[str]] = [[] for _ in range(count)]
+    for i in order.tolist():
+        collected[int(region[i])].append(part_names[int(which[i])])
+    return [tuple(c) for c in collected]

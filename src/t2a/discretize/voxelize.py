@@ -1,0 +1,200 @@
+"""`voxelize`: a mesh into structural cubes, one occupied grid cell per cube.
+
+The occupancy rule (documented in ``docs/discretize.md``):
+
+1. The grid is placed by `t2a.discretize.placement` (bottom layer on the
+   mesh's lowest point, centred in x and y on the bounding box centre).
+2. Every cell the surface passes through is occupied (dense vectorized surface
+   sampling, `t2a.discretize.occupancy`): thin features stay at least one
+   cube thick, open meshes work, and the result does not depend on the
+   triangulation.
+3. Closed interiors are filled (`scipy.ndimage.binary_fill_holes`): every
+   empty cell that the occupied cells enclose becomes a cube.
+4. Loose islands are dropped, joined or kept (`t2a.discretize.islands`),
+   with a `t2a.T2AWarning` saying how many cubes they held.
+5. The grid is cropped to the occupied cells (keeping layer 0).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from typing import Any
+
+import numpy as np
+from scipy import ndimage
+
+from t2a.discretize.convert import as_mesh, triangles
+from t2a.discretize.islands import IslandMode, resolve_islands
+from t2a.discretize.occupancy import surface_cells
+from t2a.discretize.placement import TOLERANCE, place_grid
+from t2a.errors import DiscretizationError, T2AWarning
+from t2a.models import Mesh, VoxelGrid
+
+__all__ = ["DEFAULT_MAX_CUBES", "MAX_GRID_CELLS", "voxelize"]
+
+#: Default cube budget of `voxelize`.
+DEFAULT_MAX_CUBES = 100_000
+
+#: Largest bounding grid `voxelize` will allocate (cells), whatever the budget.
+MAX_GRID_CELLS = 1 << 27
+
+_ISLAND_MODES = ("drop", "join", "keep")
+
+
+def voxelize(
+    mesh: Mesh | Any,
+    pitch: float,
+    *,
+    max_cubes: int | None = DEFAULT_MAX_CUBES,
+    islands: IslandMode = "drop",
+    fill: bool = True,
+) -> VoxelGrid:
+    """Turn a mesh into structural cubes of edge ``pitch``.
+
+    The mesh is used as given, in the build frame (metres, z up): call
+    `t2a.normalize` first so that it stands on z = 0, centred on the origin.
+
+    Args:
+        mesh: a `t2a.Mesh` with ``up="+z"`` and ``units="m"``, or a
+            `trimesh.Trimesh` / `trimesh.Scene` (taken as z-up metres).
+        pitch: cube edge, metres.
+        max_cubes: the cube budget; None for no budget.
+        islands: what to do with cubes not face-connected to the structure
+            standing on the ground: ``"drop"`` them (default), ``"join"`` them
+            with bridges of cubes, or ``"keep"`` them.
+        fill: fill closed interiors (default True); False keeps only the cells
+            the surface passes through.
+
+    Returns:
+        A `VoxelGrid` whose cell (0, 0, 0) rests on the mesh's lowest point,
+        with per-cell part names when the mesh has part names.
+
+    Raises:
+        MeshError: empty mesh, all faces degenerate, non-finite vertices.
+        DiscretizationError: bad pitch or options, a mesh not in the build
+            frame, a pitch larger than the object in every dimension, no cube,
+            or more cubes than ``max_cubes`` (the message says which pitch fits).
+    """
+    m = as_mesh(mesh)
+    pitch = _check_pitch(pitch)
+    if islands not in _ISLAND_MODES:
+        raise DiscretizationError(
+            f"islands must be one of {', '.join(map(repr, _ISLAND_MODES))}, got {islands!r}"
+        )
+    if max_cubes is not None and (not isinstance(max_cubes, int) or max_cubes < 1):
+        raise DiscretizationError(
+            f"max_cubes must be a positive integer or None, got {max_cubes!r}"
+        )
+    if m.up != "+z" or m.units != "m":
+        raise DiscretizationError(
+            f"the mesh is {m.up}-up in {m.units}; voxelize works in the build frame "
+            "(z up, metres): call t2a.normalize(mesh) first"
+        )
+    tri, keep = triangles(m)
+    lo = tri.reshape(-1, 3).min(axis=0)
+    hi = tri.reshape(-1, 3).max(axis=0)
+    extent = hi - lo
+    if (extent < pitch * (1 - TOLERANCE)).all():
+        raise DiscretizationError(
+            f"the pitch {pitch:g} m is larger than the object "
+            f"({extent[0]:.3g} × {extent[1]:.3g} × {extent[2]:.3g} m) in every dimension; "
+            f"use a pitch of at most {extent.max():.3g} m, or scale the mesh up "
+            "(t2a.normalize(mesh, height=...))"
+        )
+    placement = place_grid(lo, hi, pitch)
+    if placement.cells > MAX_GRID_CELLS:
+        fit = _nice_up(pitch * (placement.cells / MAX_GRID_CELLS) ** (1 / 3))
+        raise DiscretizationError(
+            f"a pitch of {pitch:g} m needs a grid of {' × '.join(map(str, placement.shape))} "
+            f"cells for this {extent[0]:.3g} × {extent[1]:.3g} × {extent[2]:.3g} m object, "
+            f"more than the {MAX_GRID_CELLS} t2a allocates; use a pitch of at least {fit:g} m"
+        )
+
+    face_part = None if m.face_part is None else m.face_part[keep]
+    n_parts = len(m.part_names) if face_part is not None and (face_part >= 0).any() else 0
+    surface = surface_cells(tri, face_part, n_parts, placement)
+    occupancy = surface.occupied.reshape(placement.shape)
+    if fill:
+        occupancy = ndimage.binary_fill_holes(occupancy)
+    if not occupancy.any():
+        raise DiscretizationError(
+            "the mesh yields no cube at this pitch; use a smaller pitch or check the mesh"
+        )
+    occupancy, report = resolve_islands(occupancy, islands)
+    if report.islands:
+        warnings.warn(report.message(), T2AWarning, stacklevel=2)
+
+    count = int(occupancy.sum())
+    if max_cubes is not None and count > max_cubes:
+        fit = _nice_up(pitch * math.sqrt(count / max_cubes))
+        raise DiscretizationError(
+            f"the mesh becomes {count} cubes at a pitch of {pitch:g} m, over the budget of "
+            f"{max_cubes}; a pitch of about {fit:g} m fits (or raise max_cubes)"
+        )
+
+    voxel_part = None
+    part_names: tuple[str, ...] = ()
+    if surface.part is not None and n_parts:
+        voxel_part = _spread_parts(surface.part.reshape(placement.shape), occupancy)
+        part_names = m.part_names
+
+    lo_idx, hi_idx = _occupied_box(occupancy)
+    crop = tuple(slice(a, b) for a, b in zip(lo_idx, hi_idx))
+    occupancy = occupancy[crop]
+    if voxel_part is not None:
+        voxel_part = voxel_part[crop]
+    origin = placement.origin + pitch * np.asarray(lo_idx, dtype=float)
+    return VoxelGrid(
+        occupancy=occupancy,
+        origin=origin,
+        pitch=pitch,
+        part_names=part_names,
+        voxel_part=voxel_part,
+    )
+
+
+def _check_pitch(pitch: Any) -> float:
+    try:
+        value = float(pitch)
+    except (TypeError, ValueError):
+        raise DiscretizationError(f"pitch must be a length in metres, got {pitch!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise DiscretizationError(
+            f"pitch must be a positive finite length in metres (the cube edge), got {pitch!r}"
+        )
+    return value
+
+
+def _spread_parts(part: np.ndarray, occupancy: np.ndarray) -> np.ndarray:
+    """Per-cell parts: sampled cells keep theirs, others take their nearest named cell's."""
+    out = np.where(occupancy, part, -1).astype(np.int16)
+    named = out >= 0
+    missing = occupancy & ~named
+    if named.any() and missing.any():
+        nearest = ndimage.distance_transform_edt(
+            ~named, return_distances=False, return_indices=True
+        )
+        where = np.nonzero(missing)
+        out[where] = out[tuple(n[where] for n in nearest)]
+    return out
+
+
+def _occupied_box(occupancy: np.ndarray) -> tuple[list[int], list[int]]:
+    """Lower (inclusive) and upper (exclusive) cell index of the occupied cells; z from 0."""
+    lo, hi = [], []
+    for axis in range(3):
+        other = tuple(a for a in range(3) if a != axis)
+        used = np.flatnonzero(occupancy.any(axis=other))
+        lo.append(int(used[0]) if axis < 2 else 0)
+        hi.append(int(used[-1]) + 1)
+    return lo, hi
+
+
+def _nice_up(value: float) -> float:
+    """``value`` rounded up to two significant digits."""
+    if value <= 0:
+        return value
+    digits = 1 - math.floor(math.log10(value))
+    scale = 10.0**digits
+    return math.ceil(value * scale - 1e-9) / scale
