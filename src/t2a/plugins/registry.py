@@ -42,6 +42,10 @@ __all__ = [
 #: Modules of the built-in backends; each implements the hooks like any plugin.
 BUILTIN_PLUGINS: tuple[str, ...] = (
     # "t2a.<package>.plugin",
+    "t2a.reason.plugin",
+    "t2a.generators.plugin",
+    "t2a.render.plugin",
+    "t2a.providers.plugin",
 )
 
 BUILTIN = "built-in"

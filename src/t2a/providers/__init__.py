@@ -1,0 +1,41 @@
+"""Vision-language model providers (the `vlm` plugin kind) and the VLM exchange log.
+
+Built-ins: `gemini` (google-genai, the paper's Gemini 2.5 Pro), `openai` (any
+OpenAI-compatible server), `anthropic`, and `replay` (answers from a recorded
+``vlm_log.jsonl``). The SDKs are imported only when a call is made.
+"""
+
+from t2a.providers.anthropic import AnthropicVLM
+from t2a.providers.base import (
+    Failure,
+    HostedOptions,
+    HostedVLM,
+    api_key,
+    call_with_retries,
+    image_sha256,
+    parse_retry_after,
+    redact,
+)
+from t2a.providers.gemini import GeminiVLM
+from t2a.providers.log import LOG_NAME, LogEntry, VLMLog, read_log
+from t2a.providers.openai import OpenAIVLM
+from t2a.providers.replay import ReplayVLM
+
+__all__ = [
+    "LOG_NAME",
+    "AnthropicVLM",
+    "Failure",
+    "GeminiVLM",
+    "HostedOptions",
+    "HostedVLM",
+    "LogEntry",
+    "OpenAIVLM",
+    "ReplayVLM",
+    "VLMLog",
+    "api_key",
+    "call_with_retries",
+    "image_sha256",
+    "parse_retry_after",
+    "read_log",
+    "redact",
+]
