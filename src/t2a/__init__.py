@@ -58,9 +58,23 @@ __version__ = "0.1.0.dev0"
 #: Public names defined in modules that load on first use: name -> module.
 _LAZY: dict[str, str] = {
     # "public_name": "t2a.module.path",
+    "assign": "t2a.reason.assign",
+    "feedback": "t2a.reason.assign",
+    "AssignContext": "t2a.reason.context",
+    "History": "t2a.reason.history",
+    "generate": "t2a.generators.api",
+    "load_mesh": "t2a.generators.files",
+    "render_mesh": "t2a.render.api",
+    "render_labels": "t2a.render.api",
+    "render_boxes": "t2a.render.api",
+    "LabelViews": "t2a.render.views",
     "normalize": "t2a.discretize.normalize",
     "voxelize": "t2a.discretize.voxelize",
     "label_faces": "t2a.discretize.faces",
+    "plan_assembly": "t2a.assembly.sequence",
+    "replan_panels": "t2a.assembly.sequence",
+    "verify_sequence": "t2a.assembly.verify",
+    "Violation": "t2a.assembly.verify",
 }
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
@@ -50,11 +50,45 @@ class Component(T2AModel):
 
 
 class AssemblyPlan(T2AModel):
-    """Components in build order, and the library and cell the plan was made for."""
+    """Components in build order, and the library and cell the plan was made for.
+
+    ``prompt`` and ``labels`` record what the plan was made from (the user's
+    description and the assigned labels that carry panels). JSON written with
+    the paper's lists beside the components (keys ``C``, ``T``, ``S``, as
+    ``plan.json`` holds them) validates too: those lists must agree with the
+    components and are then dropped, since they are views of them.
+    """
 
     components: tuple[Component, ...]
     library: ComponentLibrary = Field(default_factory=ComponentLibrary)
     cell: Cell = Field(default_factory=Cell)
+    prompt: str | None = Field(default=None, description="the description the plan was made for")
+    labels: tuple[int, ...] = Field(default=(), description="the labels that carry panels")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _drop_views(cls, data: Any) -> Any:
+        if not isinstance(data, dict) or not {"C", "T", "S"} & set(data):
+            return data
+        data = dict(data)
+        views = {key: data.pop(key) for key in ("C", "T", "S") if key in data}
+        comps = data.get("components", ())
+        try:
+            poses = [list(c["pose"] if isinstance(c, dict) else c.pose) for c in comps]
+            types = [c["t"] if isinstance(c, dict) else c.t for c in comps]
+            sources = [c["s"] if isinstance(c, dict) else c.s for c in comps]
+        except (KeyError, TypeError):
+            return data  # let field validation report the malformed components
+        expected = {"C": poses, "T": types, "S": sources}
+        for key, value in views.items():
+            want = np.asarray(expected[key], dtype=float)
+            got = np.asarray(value, dtype=float)
+            if got.shape != want.shape or not np.allclose(got, want, atol=1e-9):
+                raise ValueError(
+                    f"{key} disagrees with the components; edit the components, "
+                    f"not the {key} list (it is a view of them)"
+                )
+        return data
 
     @property
     def coordinates(self) -> np.ndarray:
