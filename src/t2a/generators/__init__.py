@@ -1,0 +1,14 @@
+"""Generators: a prompt (or a file) to a `t2a.Mesh`.
+
+- `generate` runs any registered generator by name.
+- `build_mesh` / ``parametric``: the offline default, everyday objects from parts.
+- `read_request`: the request reader behind it (categories, synonyms, sizes).
+"""
+
+from __future__ import annotations
+
+from t2a.generators.api import generate
+from t2a.generators.parametric import build_mesh
+from t2a.generators.prompt import CATEGORIES, Request, read_request
+
+__all__ = ["CATEGORIES", "Request", "build_mesh", "generate", "read_request"]

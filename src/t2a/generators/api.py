@@ -1,0 +1,42 @@
+"""`generate`: a prompt to a `t2a.Mesh` with any registered generator."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from t2a.errors import GeneratorError
+from t2a.models import Mesh
+from t2a.plugins.registry import get_generator
+
+__all__ = ["generate"]
+
+
+def generate(prompt: str, generator: str = "parametric", seed: int = 0, **options: Any) -> Mesh:
+    """Make a mesh for ``prompt`` with the generator called ``generator``.
+
+    Args:
+        prompt: what to make, e.g. ``"Make me a chair"``.
+        generator: a registered generator name: ``parametric`` (offline default),
+            ``file`` (option ``path``), ``meshy`` (hosted API), ``http``
+            (self-hosted model, option ``url``) or a plugin's.
+        seed: the same prompt and seed give the same mesh (where the backend
+            allows it).
+        **options: the generator's own options (see its ``Options``).
+
+    Returns:
+        The `t2a.Mesh` as the generator made it (``normalize`` turns it z-up
+        metres on the ground).
+
+    Raises:
+        PromptError: the prompt is empty or cannot be read.
+        UnknownBackendError: no generator has that name.
+        GeneratorError: the generator failed or returned something that is not a mesh.
+    """
+    backend = get_generator(generator)
+    mesh = backend.generate(prompt, seed=seed, **options)
+    if not isinstance(mesh, Mesh):
+        raise GeneratorError(
+            f"generator {generator!r} returned {type(mesh).__name__}, not a t2a.Mesh; "
+            f"its generate() must return t2a.Mesh"
+        )
+    return mesh

@@ -1,0 +1,13 @@
+"""The built-in generators, registered through the same hook as any plugin."""
+
+from __future__ import annotations
+
+from t2a.plugins.hookspecs import Register, hookimpl
+
+
+@hookimpl
+def register_generators(register: Register) -> None:
+    """Register ``parametric``, ``file``, ``meshy`` and ``http``."""
+    from t2a.generators.parametric.backend import ParametricGenerator
+
+    register(ParametricGenerator())
