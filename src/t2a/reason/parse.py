@@ -40,11 +40,12 @@ _KEYS = {
     ),
 }
 _OPEN = {"[": "]", "(": ")", "{": "}"}
-_TOKEN = re.compile(r"\d+|[^\W\d_]+|\S", re.UNICODE)
+_TOKEN = re.compile(r"[0-9]+|[^\W\d_]+|\S")
 _LABEL_WORDS = {"label", "labels", "no", "number", "numbers", "face", "faces", "and"}
 _SEPARATORS = set(",;&/")
 _IGNORED = set("\"'`*#_")
 _SKIPPED = _SEPARATORS | _IGNORED | set("[](){}")
+_SENTENCE = re.compile(r"[.!?:]")
 _PART_SPLIT = re.compile(r"[,;\n]|&|\band\b", re.IGNORECASE)
 _PART_STRIP = " \t\r\"'`*_-•.:"
 
@@ -60,6 +61,11 @@ class Reading(Generic[T]):
     def ok(self) -> bool:
         """True when a value was read."""
         return self.problem is None
+
+
+def _is_number(token: str) -> bool:
+    """ASCII digits only: '¹' or '٤' are not label numbers."""
+    return token.isascii() and token.isdigit()
 
 
 def _prepare(reply: object) -> str:
@@ -97,8 +103,8 @@ def _candidates(text: str, key: str) -> list[tuple[str, bool]]:
     if bare[:1] in _OPEN:
         value, _ = _value_after(bare, 0)
         return [(value, True)]
-    if bare and "\n" not in bare:
-        return [(bare, False)]
+    if bare and "\n" not in bare and (key == "labels" or not _SENTENCE.search(bare)):
+        return [(bare, False)]  # a bare "4, 6" or "seat, backrest", but not a sentence
     return []
 
 
@@ -108,15 +114,15 @@ def _labels_from(value: str, bracketed: bool) -> Reading[tuple[int, ...]]:
     for index, token in enumerate(tokens):
         following = tokens[index + 1] if index + 1 < len(tokens) else ""
         after = tokens[index + 2] if index + 2 < len(tokens) else ""
-        if token.isdigit():
-            if following == "." and after.isdigit():
+        if _is_number(token):
+            if following == "." and _is_number(after):
                 return Reading(None, f"{token}.{after} is not a whole label number")
             if len(token) > MAX_DIGITS:
                 return Reading(None, f"{token[:12]}... is not a label number")
             labels.append(int(token))
         elif token in _SKIPPED or token.lower() in _LABEL_WORDS:
             continue
-        elif token == "-" and following.isdigit():
+        elif token == "-" and _is_number(following):
             return Reading(None, f"-{following} is not a label number (labels are positive)")
         elif bracketed:
             return Reading(None, f"{token!r} is not a label number")
@@ -137,11 +143,14 @@ def read_labels(reply: str) -> Reading[tuple[int, ...]]:
     """
     text = _prepare(reply)
     candidates = _candidates(text, "labels")
+    if not _KEYS["labels"].search(text):
+        first_problem: str | None = "the reply has no 'Labels = [...]'"
+    else:
+        first_problem = None
     if not candidates:
         return Reading(
             None, "the reply has no 'Labels = [...]'" if text.strip() else "the reply is empty"
         )
-    first_problem = None
     for value, bracketed in candidates:
         reading = _labels_from(value, bracketed)
         if reading.ok:
@@ -183,11 +192,14 @@ def read_parts(reply: str) -> Reading[tuple[str, ...]]:
     """
     text = _prepare(reply)
     candidates = _candidates(text, "parts")
+    if not _KEYS["parts"].search(text):
+        first_problem: str | None = "the reply has no 'Parts = [...]'"
+    else:
+        first_problem = None
     if not candidates:
         return Reading(
             None, "the reply has no 'Parts = [...]'" if text.strip() else "the reply is empty"
         )
-    first_problem = None
     for value, bracketed in candidates:
         reading = _parts_from(value, bracketed)
         if reading.ok:

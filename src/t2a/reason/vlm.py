@@ -24,7 +24,8 @@ Options (``context.options``): ``provider`` (a `vlm` backend, default
 ``"gemini"``), ``model``, ``log`` (a ``vlm_log.jsonl`` path to append every
 exchange to), ``corrections`` (follow-up turns, default 1); every other option
 goes to the provider (``timeout``, ``retries``, ``base_url``, ``api_key_env``,
-``recording`` for `replay`...), which validates it.
+``recording`` for `replay`...), which validates it. Feedback on an assignment
+made by `vlm` asks the same provider and model unless ``provider`` is given.
 """
 
 from __future__ import annotations
@@ -225,7 +226,19 @@ class VLMAssigner(Assigner):
     def _session(self, context: AssignContext) -> _Session:
         from t2a.plugins import get_vlm
 
-        opts = self.parse_options(context.options)
+        given = dict(context.options)
+        previous = context.previous
+        if context.is_feedback and previous is not None and previous.method == self.name:
+            # Revise with the model that made the assignment unless told otherwise.
+            if "provider" not in given and previous.provider:
+                given["provider"] = previous.provider
+            if (
+                "model" not in given
+                and previous.model
+                and given.get("provider") == previous.provider
+            ):
+                given["model"] = previous.model
+        opts = self.parse_options(given)
         backend = get_vlm(opts.provider)
         provider_options = dict(opts.model_extra or {})
         if opts.model is not None:
