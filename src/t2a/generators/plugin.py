@@ -8,6 +8,8 @@ from t2a.plugins.hookspecs import Register, hookimpl
 @hookimpl
 def register_generators(register: Register) -> None:
     """Register ``parametric``, ``file``, ``meshy`` and ``http``."""
+    from t2a.generators.files import FileGenerator
     from t2a.generators.parametric.backend import ParametricGenerator
 
     register(ParametricGenerator())
+    register(FileGenerator())
