@@ -11,6 +11,7 @@ nav:
   - Architecture: architecture.md
   - Core models: models.md
   - Writing a plugin: plugins.md
+  - VLM tasks and providers: vlm.md
   - Performance: performance.md
   - API reference: api.md
   - Changelog: changelog.md

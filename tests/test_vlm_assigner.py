@@ -310,3 +310,29 @@ def test_public_assign_and_feedback_run_the_vlm_method(vlm: ScriptedVLM) -> None
     assert second.labels == (2,) and second.revision == 1
     assert second.feedback == "panels only on the seat"
     assert "panels only on the seat" in vlm.calls[2]["user"]
+
+
+def _paper_texts() -> tuple[list[str], list[str]]:
+    from pathlib import Path
+
+    tex = Path(__file__).resolve().parents[2] / "shared" / "paper" / "text-to-robotic-assembly.tex"
+    if not tex.is_file():
+        pytest.skip("../shared/paper is not beside this checkout")
+    text = tex.read_text(encoding="utf-8")
+    methods = text[text.index("VLM for Function Aware") : text.index("\\section{Experiments")]
+    # A LaTeX paragraph runs until a blank line; a single newline is a space.
+    paragraphs = [" ".join(p.split()) for p in methods.split("\n\n")]
+    paragraphs = [p.replace("\\{", "{").replace("\\}", "}") for p in paragraphs]
+    systems = [p.removeprefix("System Prompt: ") for p in paragraphs if p.startswith("System")]
+    queries = [p.removeprefix("Query: ") for p in paragraphs if p.startswith("Query:")]
+    return systems, queries
+
+
+def test_prompts_are_the_papers_word_for_word() -> None:
+    systems, queries = _paper_texts()
+    assert systems == [prompts.PARTS_SYSTEM, prompts.LABELS_SYSTEM, prompts.FEEDBACK_SYSTEM]
+    assert queries == [
+        prompts.PARTS_QUERY.format(prompt="{user text prompt}", component="panel"),
+        prompts.LABELS_QUERY.format(prompt="{prompt}", parts="{parts}"),
+        prompts.FEEDBACK_QUERY.format(prompt="{user prompt}", request="{user feedback}"),
+    ]
