@@ -235,3 +235,50 @@ def test_the_providers_are_registered_builtins(fresh_plugins: None) -> None:
         info = [b for b in t2a.plugins.list_backends("vlm") if b.name == name]
         assert info and info[0].origin == "built-in"
     assert isinstance(t2a.get_vlm("gemini"), GeminiVLM)
+
+
+def test_the_vlm_assigner_speaks_through_each_sdk(name: str, keyed: str) -> None:
+    import numpy as np
+
+    from t2a.models import FaceRegion, LabeledFaces
+    from t2a.reason.context import AssignContext, Images
+    from t2a.reason.vlm import VLMAssigner
+
+    regions = tuple(
+        FaceRegion(
+            label=label,
+            direction="+z",
+            faces=np.array([[label, 0, 0]], dtype=np.int32),
+            plane=0.4,
+            area=0.01,
+            centroid=np.array([0.1 * label, 0.0, 0.4]),
+        )
+        for label in (2, 5)
+    )
+    faces = LabeledFaces(regions=regions, pitch=0.1, origin=np.zeros(3), grid_shape=(6, 1, 5))
+    view, front, back = png((90, 90, 90)), png((250, 0, 0)), png((0, 0, 250))
+    wire = WIRES[name]
+    script = [
+        Reply(body=wire.ok("Parts = [seat]")),
+        Reply(429, wire.error(429, "busy"), {"retry-after": "0"}),
+        Reply(body=wire.ok("Labels = [9]")),
+        Reply(body=wire.ok("```\nLabels = [5]\n```")),
+    ]
+    with WireServer(script) as server:
+        options = {"provider": name, "base_url": wire.base_url(server.url), "model": "m-1"}
+        ctx = AssignContext(prompt="a stool", faces=faces, options=options)
+        result = VLMAssigner().assign(ctx.with_images(Images(view=view, labels=(front, back))))
+    assert (result.parts, result.labels, result.provider, result.model) == (
+        ("seat",),
+        (5,),
+        name,
+        "m-1",
+    )
+    sent = [wire.sent(r) for r in server.requests]
+    assert len(sent) == 4 and sent[1].body == sent[2].body  # the 429 was retried as is
+    assert [images for _, _, images in sent[0].turns] == [[("image/png", view)]]
+    correction = sent[3].turns
+    assert [role for role, _, _ in correction] == ["user", wire.assistant_role, "user"]
+    assert correction[0][2] == [("image/png", front), ("image/png", back)]
+    assert correction[1][1] == "Labels = [9]" and "2, 5" in correction[2][1]
+    assert all(s.system == prompts.LABELS_SYSTEM for s in sent[1:])
