@@ -1,0 +1,156 @@
+"""`t2a.assign` and `t2a.feedback`: run an assigner on one context.
+
+Both build a `t2a.reason.context.AssignContext` and hand it to the assigner
+registered under ``method`` (`t2a.get_assigner`). The result is checked: every
+label must exist on the faces, and a revision must follow its predecessor.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from t2a.errors import AssignmentError, PromptError
+from t2a.models import Assignment, LabeledFaces, Mesh, VoxelGrid
+from t2a.plugins import get_assigner
+from t2a.reason.context import AssignContext, Images
+
+__all__ = ["assign", "feedback"]
+
+#: The assigner that revises assignments made by methods that cannot revise.
+FALLBACK_REVISER = "heuristic"
+
+
+def _check(result: Any, faces: LabeledFaces, method: str) -> Assignment:
+    if not isinstance(result, Assignment):
+        raise AssignmentError(
+            f"the assigner {method!r} returned {type(result).__name__}, not a t2a.Assignment"
+        )
+    bad = sorted(set(result.labels) - set(faces.labels))
+    if bad:
+        raise AssignmentError(
+            f"the assigner {method!r} chose label(s) {bad} that these faces do not have; "
+            f"the labels are {faces.labels}"
+        )
+    return result
+
+
+def assign(
+    prompt: str,
+    faces: LabeledFaces,
+    *,
+    method: str = "heuristic",
+    component: str = "panel",
+    images: Images | None = None,
+    grid: VoxelGrid | None = None,
+    mesh: Mesh | None = None,
+    renderer: str = "default",
+    **options: Any,
+) -> Assignment:
+    """Decide which labeled faces get ``component``.
+
+    Args:
+        prompt: the user's description of the object ("make me a chair").
+        faces: the labeled faces (`t2a.label_faces`).
+        method: a registered assigner: ``heuristic`` (offline default), ``vlm``,
+            ``rule``, ``random``, or a plugin's.
+        component: the component type; the paper's is ``"panel"``.
+        images: pictures made elsewhere; otherwise rendered with ``renderer``
+            only if the method looks at them.
+        grid: the voxel grid behind ``faces`` (sharpens geometric descriptors).
+        mesh: the normalized mesh (for the shaded view).
+        renderer: renderer name used when images are needed.
+        **options: the assigner's own options (e.g. ``seed`` for ``random``).
+
+    Returns:
+        revision 0 of the assignment, with its method and reasons in ``notes``.
+
+    Raises:
+        PromptError: the prompt is empty.
+        AssignmentError: the assigner failed or chose labels that do not exist.
+        UnknownBackendError: no assigner is called ``method``.
+    """
+    if not isinstance(prompt, str) or not prompt.strip():
+        raise PromptError("the prompt is empty; describe the object, e.g. 'make me a chair'")
+    backend = get_assigner(method)
+    context = AssignContext(
+        prompt=prompt,
+        faces=faces,
+        grid=grid,
+        mesh=mesh,
+        component=component,
+        options=dict(options),
+        renderer=renderer,
+    )
+    if images is not None:
+        context.with_images(images)
+    return _check(backend.assign(context), faces, method)
+
+
+def feedback(
+    previous: Assignment,
+    text: str,
+    faces: LabeledFaces,
+    *,
+    images: Images | None = None,
+    method: str | None = None,
+    grid: VoxelGrid | None = None,
+    mesh: Mesh | None = None,
+    renderer: str = "default",
+    **options: Any,
+) -> Assignment:
+    """Revise an assignment after a person's request (the paper's task 3).
+
+    Args:
+        previous: the assignment to revise.
+        text: the request ("panels only on the seat", "also the base").
+        faces: the labeled faces ``previous`` refers to.
+        images: labeled pictures made elsewhere (used by ``vlm``).
+        method: the assigner that revises; default ``previous.method``. Methods
+            that cannot revise (the ``rule`` and ``random`` baselines) hand the
+            request to ``heuristic``, and the result says so in its notes.
+        grid: the voxel grid behind ``faces``.
+        mesh: the normalized mesh.
+        renderer: renderer name used when images are needed.
+        **options: the assigner's own options.
+
+    Returns:
+        the next revision: ``revision = previous.revision + 1``, ``feedback = text``.
+
+    Raises:
+        AssignmentError: the request cannot be understood (the message suggests
+            phrasings), or names parts or labels the object does not have.
+    """
+    if not isinstance(text, str) or not text.strip():
+        raise AssignmentError(
+            "the feedback request is empty; say what to change, for example "
+            "'panels only on the seat' or 'no panels on the backrest'"
+        )
+    name = method or previous.method
+    backend = get_assigner(name)
+    handed = None
+    if not getattr(backend, "revises", True):
+        handed = f"{name} does not revise assignments; the {FALLBACK_REVISER} read the request"
+        name = FALLBACK_REVISER
+        backend = get_assigner(name)
+    context = AssignContext(
+        prompt=previous.prompt,
+        faces=faces,
+        grid=grid,
+        mesh=mesh,
+        component=previous.component,
+        previous=previous,
+        request=text,
+        options=dict(options),
+        renderer=renderer,
+    )
+    if images is not None:
+        context.with_images(images)
+    result = _check(backend.assign(context), faces, name)
+    update: dict[str, Any] = {}
+    if result.revision != previous.revision + 1:
+        update["revision"] = previous.revision + 1
+    if result.feedback != text:
+        update["feedback"] = text
+    if handed:
+        update["notes"] = (handed, *result.notes)
+    return result.model_copy(update=update) if update else result

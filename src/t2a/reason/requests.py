@@ -1,0 +1,544 @@
+"""Reading a person's feedback request ("no panels on the backrest") without a model.
+
+A request is read in two steps. `parse_request` turns the words into edits:
+each clause has an operation (*set*, *add* or *remove*) and targets (a part
+word with an optional "bottom two"-style selection, label numbers, "all", or
+"the rest"). `apply_request` then applies the edits to the current labels,
+with a callback that finds each target's labels on the object.
+
+The reading is by keywords and grammar cues, not a phrase table: negations
+(no, not, without, remove, take off, leave bare...) make *remove*; "also",
+"too", "add", "as well" make *add*; "only", "just", "nothing but" and a plain
+"put panels on X" make *set* (the new full set, as in the paper's task 3).
+"except", "apart from" and "but" after "everything" invert the clause
+before them. Words it cannot place raise `t2a.AssignmentError` with phrasings
+that work; nothing is guessed silently.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Literal
+
+from t2a.errors import AssignmentError
+from t2a.reason.functions import OBJECTS, PART_WORDS, tokens
+
+__all__ = [
+    "Edit",
+    "Request",
+    "Selection",
+    "Target",
+    "apply_request",
+    "parse_request",
+    "suggestions",
+]
+
+Op = Literal["set", "add", "remove"]
+
+
+@dataclass(frozen=True)
+class Selection:
+    """Which levels of a part: ``count`` levels from the ``end`` ("bottom" or "top"),
+    or the ``nth`` level (1-based) counted from that end."""
+
+    end: Literal["bottom", "top"]
+    count: int = 1
+    nth: int | None = None
+
+    def pick(self, levels: list[tuple[int, ...]]) -> list[tuple[int, ...]]:
+        """The chosen levels of levels ordered lowest first."""
+        ordered = levels if self.end == "bottom" else levels[::-1]
+        if self.nth is not None:
+            return ordered[self.nth - 1 : self.nth]
+        return ordered[: self.count]
+
+    def __str__(self) -> str:
+        if self.nth is not None:
+            return f"level {self.nth} from the {self.end}"
+        return f"the {self.end} {self.count}" if self.count > 1 else f"the {self.end} one"
+
+
+@dataclass(frozen=True)
+class Target:
+    """What a clause points at.
+
+    Attributes:
+        kind: ``"part"`` (a canonical part word), ``"labels"`` (numbers the person
+            read off the labeled image), ``"all"`` (every label) or ``"rest"``
+            (every label not named elsewhere in the request).
+        part: the canonical part word (a key of `t2a.reason.functions.PART_WORDS`).
+        labels: the label numbers, for ``kind == "labels"``.
+        select: levels of the part ("the bottom two tiers"), or None for all of it.
+        text: the words it was read from.
+    """
+
+    kind: Literal["part", "labels", "all", "rest"]
+    part: str | None = None
+    labels: tuple[int, ...] = ()
+    select: Selection | None = None
+    text: str = ""
+
+
+@dataclass(frozen=True)
+class Edit:
+    """One clause: an operation on some targets."""
+
+    op: Op
+    targets: tuple[Target, ...]
+    text: str
+
+
+@dataclass(frozen=True)
+class Request:
+    """A parsed request: its edits in order, and the words that could not be placed."""
+
+    text: str
+    edits: tuple[Edit, ...]
+    unknown: tuple[str, ...] = field(default=())
+
+    def describe(self) -> str:
+        """The reading in words: "remove backrest; add labels 3"."""
+        parts = []
+        for e in self.edits:
+            names = []
+            for t in e.targets:
+                if t.kind == "part":
+                    names.append(f"{t.select} {t.part}" if t.select else str(t.part))
+                elif t.kind == "labels":
+                    names.append("labels " + ", ".join(map(str, t.labels)))
+                else:
+                    names.append("everything" if t.kind == "all" else "everything else")
+            parts.append(f"{e.op} {' + '.join(names)}")
+        return "; ".join(parts)
+
+
+_NUMBERS = {
+    "one": 1,
+    "two": 2,
+    "three": 3,
+    "four": 4,
+    "five": 5,
+    "six": 6,
+    "seven": 7,
+    "eight": 8,
+    "nine": 9,
+    "ten": 10,
+    "both": 2,
+    "couple": 2,
+    "pair": 2,
+}
+_ORDINALS = {
+    "first": 1,
+    "1st": 1,
+    "second": 2,
+    "2nd": 2,
+    "third": 3,
+    "3rd": 3,
+    "fourth": 4,
+    "4th": 4,
+    "fifth": 5,
+    "5th": 5,
+    "sixth": 6,
+    "6th": 6,
+}
+_LOW = {"bottom", "lowest", "lower", "bottommost", "last"}
+_HIGH = {"top", "highest", "upper", "topmost", "uppermost", "higher"}
+_NEGATIONS = {
+    "no",
+    "not",
+    "dont",
+    "doesnt",
+    "shouldnt",
+    "without",
+    "remove",
+    "removed",
+    "removing",
+    "delete",
+    "drop",
+    "strip",
+    "omit",
+    "exclude",
+    "excluding",
+    "skip",
+    "none",
+    "nothing",
+    "nowhere",
+    "bare",
+    "uncovered",
+    "empty",
+    "clear",
+    "off",
+    "rid",
+    "never",
+    "unpanel",
+    "lose",
+    "ditch",
+    "scrap",
+    "undo",
+    "away",
+    "neither",
+    "nor",
+    "free",
+}
+_REMOVAL_VERBS = {"remove", "removing", "delete", "drop", "strip", "take", "rid", "ditch", "scrap"}
+_ADDS = {
+    "also",
+    "too",
+    "add",
+    "adding",
+    "plus",
+    "additionally",
+    "include",
+    "including",
+    "extend",
+    "addition",
+    "additional",
+    "more",
+    "besides",
+    "aswell",
+}
+_ONLY = {"only", "just", "solely", "exclusively", "alone", "purely", "merely", "nothing but"}
+_UNIVERSAL = {
+    "all",
+    "every",
+    "everything",
+    "everywhere",
+    "anywhere",
+    "any",
+    "each",
+    "entire",
+    "whole",
+    "altogether",
+    "completely",
+    "entirely",
+}
+_REST = {"else", "elsewhere", "rest", "other", "remaining", "others"}
+_LABEL_WORDS = r"(?:labels?|faces?|regions?|numbers?|nos?|#)"
+_LABELS = re.compile(rf"{_LABEL_WORDS}\s*((?:\d+\s*(?:,|and|&|or|\+|/)?\s*)+)")
+_DIGITS = re.compile(r"\d+")
+_STOP_TEXT = (
+    "a an the i me my we us you it its this that these those please could would can "
+    "will shall should want wanted wants like love prefer need needs needed put place "
+    "placed panel paneled panelled paneling panelling cover covered covering on onto "
+    "to from of at in over for with and or is are be was were there have has had get "
+    "make let lets some them they their really actually maybe kindly thank thanks "
+    "instead also keep kept leave leaving go goes do does did so then than as well id "
+    "ill im ive okay ok hey hi now here mean think guess looks look better nicer "
+    "prefer rather prefered preferred which what where part parts piece pieces bit "
+    "area areas one ones side's face surfaces give set apply applied attach attached "
+    "mount mounted stick fit install installed just only"
+)
+_STOP = set(_STOP_TEXT.split())
+_OBJECT_WORDS = {t for obj in OBJECTS for w in obj.words for t in tokens(w)}
+_PREP_BEFORE_TARGET = {"on", "onto", "from", "off", "over", "around", "to"}
+
+
+def _phrase_table() -> list[tuple[tuple[str, ...], str]]:
+    table = [(tuple(tokens(w)), canon) for canon, words in PART_WORDS.items() for w in words]
+    table.sort(key=lambda item: -len(item[0]))
+    return table
+
+
+_PART_PHRASES = _phrase_table()
+
+# Clause boundaries; "!" marks an exception ("except ..."), "^" a soft one ("but ...").
+_SPLITS: tuple[tuple[re.Pattern[str], str], ...] = (
+    (re.compile(r"[.;!?]+"), " | "),
+    (re.compile(r"\b(?:except(?: for)?|apart from|other than|save for|aside from)\b"), " |! "),
+    (re.compile(r"\bbut\b"), " |^ "),
+    (re.compile(r"\b(?:however|though|although|whereas|while|instead)\b"), " | "),
+    (re.compile(r",\s*(?=(?:and\s+)?(?:not|no|nothing|none|nowhere|never)\b)"), " | "),
+    (re.compile(r"\band(?=\s+(?:not|no|nothing|nowhere)\b)"), " | "),
+    (re.compile(r"(?:,\s*|\band\s+)(?=(?:also|plus|add)\b)"), " | "),
+    (re.compile(r"(?<=\w)\s+(?=also\b)"), " | "),
+)
+
+
+def _clauses(text: str) -> list[tuple[str, str]]:
+    t = " " + text.lower().replace("’", "'").replace("-", " ") + " "
+    t = t.replace("'", "")
+    t = re.sub(r"\bas well\b", " aswell ", t)
+    t = re.sub(r"\bnothing but\b", " only ", t)
+    t = re.sub(r"\bdo not\b|\bdon t\b", " dont ", t)
+    t = re.sub(r"\bnone of\b|\bno more\b", " no ", t)
+    for pattern, repl in _SPLITS:
+        t = pattern.sub(repl, t)
+    out = []
+    for piece in t.split("|"):
+        mark = ""
+        if piece[:1] in "!^":
+            mark, piece = piece[0], piece[1:]
+        if piece.strip() or mark:
+            out.append((mark, piece.strip()))
+    return out
+
+
+def _targets(words: list[str], raw: str) -> tuple[list[Target], set[int]]:
+    """Targets in one clause's words, and the word positions they used."""
+    used: set[int] = set()
+    found: list[tuple[int, Target]] = []
+    for m in _LABELS.finditer(raw):
+        numbers = tuple(int(n) for n in _DIGITS.findall(m.group(1)))
+        found.append((m.start(), Target("labels", labels=numbers, text=m.group(0).strip())))
+        for n in numbers:
+            used.update(i for i, w in enumerate(words) if w == str(n))
+    used.update(i for i, w in enumerate(words) if re.fullmatch(_LABEL_WORDS, w))
+    hits: list[tuple[int, int, str]] = []
+    taken = [False] * len(words)
+    for phrase, canon in _PART_PHRASES:
+        n = len(phrase)
+        for i in range(len(words) - n + 1):
+            if tuple(words[i : i + n]) == phrase and not any(taken[i : i + n]):
+                hits.append((i, i + n, canon))
+                for j in range(i, i + n):
+                    taken[j] = True
+    hits.sort()
+    # "top"/"bottom" right before another part word select levels of it.
+    selectors = {i for i, (s, e, c) in enumerate(hits) if c in ("top", "bottom")}
+    consumed: set[int] = set()
+    for k, (start, end, canon) in enumerate(hits):
+        if k in consumed:
+            continue
+        if k in selectors and (
+            (start > 0 and words[start - 1] == "from")
+            or (start > 1 and words[start - 2 : start] == ["from", "the"])
+            or words[end : end + 1] == ["of"]
+        ):
+            used.update(range(start, end))
+            continue
+        if k in selectors and k + 1 < len(hits):
+            gap = words[end : hits[k + 1][0]]
+            if all(w in _NUMBERS or w.isdigit() or w in ("the", "most") for w in gap):
+                continue
+        select, first = _selection(words, start, hits, k)
+        used.update(range(first, end))
+        text = " ".join(words[first:end])
+        found.append((start, Target("part", part=canon, select=select, text=text)))
+    found.sort(key=lambda item: item[0])
+    return [t for _, t in found], used
+
+
+def _selection(
+    words: list[str], start: int, hits: list[tuple[int, int, str]], k: int
+) -> tuple[Selection | None, int]:
+    """A "bottom two" / "second from the top" selection around a part word."""
+    first = start
+    end_word: Literal["bottom", "top"] | None = None
+    count: int | None = None
+    nth: int | None = None
+    i = start - 1
+    while i >= 0 and start - i <= 4:
+        w = words[i]
+        if w in _LOW:
+            end_word = "bottom"
+        elif w in _HIGH:
+            end_word = "top"
+        elif w in _NUMBERS:
+            count = _NUMBERS[w]
+        elif w.isdigit() and len(w) < 3:
+            count = int(w)
+        elif w in _ORDINALS:
+            nth = _ORDINALS[w]
+        elif w not in ("the", "most", "very"):
+            break
+        first = i
+        i -= 1
+    after = words[hits[k][1] : hits[k][1] + 4]
+    if "from" in after and ("top" in after or "bottom" in after):
+        end_word = "top" if "top" in after else "bottom"
+    if end_word is None and nth is None:
+        return None, start
+    if end_word is None:
+        end_word = "bottom"
+    if nth is not None:
+        return Selection(end_word, 1, nth), first
+    return Selection(end_word, count or 1), first
+
+
+def _op(words: list[str]) -> tuple[Op, bool]:
+    """The clause's own operation, and whether it had an operation word at all."""
+    ws = set(words)
+    neg = bool(ws & _NEGATIONS) or ("take" in ws and ws & {"off", "away", "out"} != set())
+    only = bool(ws & _ONLY)
+    add = bool(ws & _ADDS)
+    if only and neg:
+        return ("remove" if ws & _REMOVAL_VERBS else "set"), True
+    if neg:
+        return "remove", True
+    if only:
+        return "set", True
+    if add:
+        return "add", True
+    return "set", False
+
+
+def parse_request(text: str) -> Request:
+    """Read a feedback request into edits.
+
+    Args:
+        text: the person's words ("panels only on the seat, not the backrest").
+
+    Returns:
+        the `Request`; ``unknown`` lists words that looked like targets but are
+        no known part (the caller decides whether that is an error).
+
+    Raises:
+        AssignmentError: the request is empty.
+    """
+    if not text or not text.strip():
+        raise AssignmentError(
+            "the feedback request is empty; say what to change, for example "
+            "'panels only on the seat' or 'no panels on the backrest'"
+        )
+    edits: list[Edit] = []
+    unknown: list[str] = []
+    prev_op: Op | None = None
+    prev_universal = False
+    for mark, clause in _clauses(text):
+        words = tokens(clause)
+        targets, used = _targets(words, clause)
+        universal = not targets and bool(set(words) & _UNIVERSAL)
+        rest = bool(set(words) & _REST) and (
+            bool(set(words) & _UNIVERSAL) or "the" in words or bool(set(words) & _NEGATIONS)
+        )
+        op, explicit = _op(words)
+        if mark == "!" and prev_op is not None:
+            op = "set" if prev_op == "remove" else "remove"
+        elif mark == "^" and not explicit and prev_op is not None:
+            if prev_universal:
+                op = "set" if prev_op == "remove" else "remove"
+            else:
+                op = "add" if prev_op == "remove" else prev_op
+        before = len(unknown)
+        for i, w in enumerate(words):
+            if (
+                w in _PREP_BEFORE_TARGET
+                and i + 1 < len(words)
+                and not targets_cover(i, used, words)
+            ):
+                j = i + 1
+                while j < len(words) and words[j] in ("the", "its", "my", "this", "that", "a"):
+                    j += 1
+                if j < len(words) and j not in used and _content(words[j]):
+                    unknown.append(words[j])
+        if len(unknown) > before:
+            continue
+        if rest and not targets:
+            targets = [Target("rest", text="everything else")]
+        elif universal:
+            targets = [Target("all", text="everything")]
+        elif not targets and op == "remove" and ("panel" in words or not words):
+            targets = [Target("all", text="every panel")]
+        if targets:
+            edits.append(Edit(op, tuple(targets), clause))
+            prev_op, prev_universal = op, any(t.kind == "all" for t in targets)
+        elif explicit and op != "remove":
+            raise AssignmentError(
+                f"I understood that you want to {op} panels in {text!r}, but not where. "
+                + suggestions()
+            )
+    if unknown:
+        names = ", ".join(repr(u) for u in dict.fromkeys(unknown))
+        raise AssignmentError(
+            f"I could not understand {names} in the request {text!r}: it names no part "
+            "I know. " + suggestions()
+        )
+    if not edits:
+        hint = f" (I did not recognise {', '.join(repr(u) for u in unknown)})" if unknown else ""
+        raise AssignmentError(
+            f"I could not understand the request {text!r}{hint}. " + suggestions()
+        )
+    return Request(text=text, edits=tuple(edits), unknown=tuple(dict.fromkeys(unknown)))
+
+
+def targets_cover(i: int, used: set[int], words: list[str]) -> bool:
+    """Whether the words after position ``i`` start with a recognised target."""
+    j = i + 1
+    while j < len(words) and words[j] in ("the", "its", "my", "this", "that", "a"):
+        j += 1
+    return j in used
+
+
+def _content(word: str) -> bool:
+    """Whether a word could name a target (not filler, not an operation word)."""
+    return not (
+        word in _STOP
+        or word in _OBJECT_WORDS
+        or word in _NEGATIONS
+        or word in _UNIVERSAL
+        or word in _REST
+        or word in _ADDS
+        or word in _ONLY
+        or word in _NUMBERS
+        or word in _LOW
+        or word in _HIGH
+        or word.isdigit()
+    )
+
+
+def suggestions(parts: tuple[str, ...] = ("seat", "backrest")) -> str:
+    """Phrasings the offline reader understands, using the object's own part names."""
+    a = parts[0] if parts else "seat"
+    b = parts[1] if len(parts) > 1 else a
+    return (
+        f"Try, for example: 'panels only on the {a}', 'no panels on the {b}', "
+        f"'also the {b}', 'only the bottom two tiers', 'remove all panels', "
+        "or name labels from the labeled image: 'add labels 3 and 5'."
+    )
+
+
+Resolver = Callable[[Target], tuple[set[int], str]]
+
+
+def apply_request(
+    request: Request, current: set[int], every: set[int], resolve: Resolver
+) -> tuple[set[int], list[str]]:
+    """Apply a parsed request to the current labels.
+
+    The first *set* clause replaces the labels; later *set* clauses and *add*
+    clauses add to them; *remove* clauses take away.
+
+    Args:
+        request: from `parse_request`.
+        current: the labels of the assignment being revised.
+        every: every label of the labeled faces.
+        resolve: finds a part or label target's labels and says how, or raises
+            `t2a.AssignmentError`.
+
+    Returns:
+        the new labels, and one note per target on how it was read.
+    """
+    notes: list[str] = []
+    resolved: list[tuple[Edit, set[int]]] = []
+    positives: set[int] = set()
+    for edit in request.edits:
+        labels: set[int] = set()
+        for t in edit.targets:
+            if t.kind in ("all", "rest"):
+                continue
+            got, how = resolve(t)
+            labels |= got
+            notes.append(f"{edit.op} {t.text!r}: {how}")
+        if edit.op != "remove":
+            positives |= labels
+        resolved.append((edit, labels))
+    result = set(current)
+    first_set = True
+    for edit, labels in resolved:
+        for t in edit.targets:
+            if t.kind == "all":
+                labels = labels | every
+                notes.append(f"{edit.op} everything: all {len(every)} labels")
+            elif t.kind == "rest":
+                labels = labels | (every - positives)
+                notes.append(f"{edit.op} everything else: {len(every - positives)} labels")
+        if edit.op == "set":
+            result = set(labels) if first_set else result | labels
+            first_set = False
+        elif edit.op == "add":
+            result |= labels
+        else:
+            result -= labels
+    return result & every, notes

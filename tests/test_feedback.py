@@ -1,0 +1,192 @@
+"""Conversational feedback (task 3) with the offline reader, and the revision history."""
+
+from __future__ import annotations
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import t2a
+from assign_objects import OBJECTS, build, labels_of, parts_of
+from t2a.reason.requests import parse_request
+
+
+def _design(name, prompt, method="heuristic"):
+    grid, faces = build(OBJECTS[name]() if name != "chair+arms" else OBJECTS["chair"](arms=True))
+    return grid, faces, t2a.assign(prompt, faces, grid=grid, method=method)
+
+
+def _revise(a, text, faces, grid):
+    b = t2a.feedback(a, text, faces, grid=grid)
+    assert b.revision == a.revision + 1 and b.feedback == text
+    assert set(b.labels) <= set(faces.labels)
+    return b
+
+
+# --- the paper's requests -----------------------------------------------------------
+
+
+def test_panels_only_on_the_seat():
+    grid, faces, a = _design("chair", "Make me a chair")
+    b = _revise(a, "panels only on the seat", faces, grid)
+    assert parts_of(faces, b.labels) == {"seat"} and b.parts == ("seat",)
+    assert "read 'panels only on the seat' as: set seat" in b.notes[0]
+
+
+def test_no_panels_on_the_backrest():
+    grid, faces, a = _design("chair", "Make me a chair")
+    b = _revise(a, "no panels on the backrest", faces, grid)
+    assert parts_of(faces, b.labels) == {"seat"}
+
+
+def test_put_panels_on_the_lampshade():
+    grid, faces, a = _design("lamp", "Assemble a lamp", method="rule")
+    b = _revise(a, "Put panels on the lampshade", faces, grid)
+    assert parts_of(faces, b.labels) == {"shade"}
+    assert b.method == "heuristic" and "rule does not revise" in b.notes[0]
+
+
+def test_only_the_bottom_two_tiers():
+    grid, faces, a = _design("shelf", "Build a shelf with three tiers")
+    b = _revise(a, "only the bottom two tiers", faces, grid)
+    heights = sorted(float(faces.region(label).centroid[2]) for label in b.labels)
+    assert len(b.labels) == 2 and heights[-1] < 0.5
+    assert parts_of(faces, b.labels) == {"shelf"}
+
+
+def test_remove_all_panels():
+    grid, faces, a = _design("chair", "Make me a chair")
+    b = _revise(a, "remove all panels", faces, grid)
+    assert b.labels == () and b.parts == ()
+
+
+def test_also_the_base():
+    grid, faces, a = _design("lamp", "Assemble a lamp")
+    b = _revise(a, "also the base", faces, grid)
+    assert parts_of(faces, b.labels) == {"shade", "base"}
+    assert set(a.labels) < set(b.labels)
+
+
+# --- paraphrases written for this test only ---------------------------------------
+
+CHAIR_PARAPHRASES = {
+    "could you take the panels off the back rest?": {"seat"},
+    "leave the chair back bare": {"seat"},
+    "I'd like the seat to be the only panelled part": {"seat"},
+    "just the sitting surface please": {"seat"},
+    "get rid of every single panel": set(),
+    "the legs need panels as well": {"seat", "backrest", "leg"},
+    "keep the seat but drop the backrest": {"seat"},
+    "hmm, no backrest panels; the seat is enough": {"seat"},
+    "Back support only.": {"backrest"},
+}
+
+
+@pytest.mark.parametrize(("text", "parts"), list(CHAIR_PARAPHRASES.items()))
+def test_chair_paraphrases(text, parts):
+    grid, faces, a = _design("chair", "a chair")
+    b = _revise(a, text, faces, grid)
+    assert parts_of(faces, b.labels) == parts
+
+
+def test_everywhere_except_the_legs():
+    grid, faces, a = _design("chair", "a chair")
+    b = _revise(a, "panels everywhere except on the legs", faces, grid)
+    assert not labels_of(faces, "leg") & set(b.labels)
+    assert len(b.labels) > len(a.labels)
+
+
+def test_lamp_and_shelf_paraphrases():
+    grid, faces, a = _design("lamp", "a lamp")
+    b = _revise(a, "I want the shade covered, and nothing else", faces, grid)
+    assert parts_of(faces, b.labels) == {"shade"}
+    c = _revise(b, "could the foot get panels too", faces, grid)
+    assert parts_of(faces, c.labels) == {"shade", "base"}
+    grid, faces, a = _design("shelf", "a bookcase")
+    top = _revise(a, "just the highest shelf", faces, grid)
+    assert len(top.labels) == 1
+    assert faces.region(top.labels[0]).centroid[2] == max(
+        faces.region(label).centroid[2] for label in a.labels
+    )
+    lowest = _revise(a, "panels on the lowest board, none elsewhere", faces, grid)
+    assert len(lowest.labels) == 1
+    second = _revise(a, "the second level from the top only", faces, grid)
+    assert len(second.labels) == 1 and second.labels != top.labels
+
+
+def test_labels_can_be_named():
+    grid, faces, a = _design("chair", "a chair")
+    extra = next(label for label in faces.labels if label not in a.labels)
+    b = _revise(a, f"add label {extra}", faces, grid)
+    assert set(b.labels) == set(a.labels) | {extra}
+    c = _revise(b, f"remove face {extra}", faces, grid)
+    assert set(c.labels) == set(a.labels)
+    with pytest.raises(t2a.AssignmentError, match="no label 999"):
+        t2a.feedback(a, "add label 999", faces)
+
+
+# --- requests it cannot read -------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["make it prettier", "more panels please", "no panels on the spaceship", "   ", "?!"],
+)
+def test_unintelligible_requests_raise_and_suggest(text):
+    grid, faces, a = _design("chair", "a chair")
+    with pytest.raises(t2a.AssignmentError) as err:
+        t2a.feedback(a, text, faces, grid=grid)
+    message = str(err.value)
+    assert "panels only on the" in message or "say what to change" in message
+
+
+def test_a_part_the_object_lacks_is_named():
+    grid, faces, a = _design("chair", "a chair")
+    with pytest.raises(t2a.AssignmentError, match=r"no 'lampshade'.*seat, backrest"):
+        t2a.feedback(a, "put panels on the lampshade", faces, grid=grid)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(max_size=80))
+def test_the_reader_raises_nothing_but_assignment_errors(text):
+    try:
+        request = parse_request(text)
+    except t2a.AssignmentError:
+        return
+    assert request.edits
+
+
+# --- history ------------------------------------------------------------------------
+
+
+def test_history_undo_redo_and_round_trip():
+    grid, faces, a = _design("chair", "a chair")
+    history = t2a.History(a)
+    history.feedback("panels only on the seat", faces, grid=grid)
+    history.feedback("also the backrest", faces, grid=grid)
+    assert [r.revision for r in history] == [0, 1, 2]
+    assert set(history.current.labels) == set(a.labels)
+    assert history.undo().revision == 1
+    assert parts_of(faces, history.current.labels) == {"seat"}
+    again = t2a.History.from_json(history.to_json())
+    assert again.current == history.current and again.can_redo
+    assert again.redo().revision == 2
+    history.feedback("remove all panels", faces, grid=grid)
+    assert not history.can_redo and history.current.revision == 2
+    history.undo()
+    history.undo()
+    with pytest.raises(t2a.AssignmentError, match="nothing to undo"):
+        history.undo()
+
+
+def test_history_refuses_out_of_order_revisions():
+    _grid, _faces, a = _design("chair", "a chair")
+    history = t2a.History(a)
+    with pytest.raises(t2a.AssignmentError, match="expects revision 1"):
+        history.push(a)
+    with pytest.raises(t2a.AssignmentError, match="not a saved assignment history"):
+        t2a.History.from_json("{")
+    with pytest.raises(t2a.AssignmentError, match="revisions 0, 1, 2"):
+        t2a.History.from_dict({"revisions": [a.model_dump(mode="json")] * 2})
+    with pytest.raises(t2a.AssignmentError, match="empty"):
+        _ = t2a.History().current
