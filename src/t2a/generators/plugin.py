@@ -9,7 +9,11 @@ from t2a.plugins.hookspecs import Register, hookimpl
 def register_generators(register: Register) -> None:
     """Register ``parametric``, ``file``, ``meshy`` and ``http``."""
     from t2a.generators.files import FileGenerator
+    from t2a.generators.http import HttpGenerator
+    from t2a.generators.meshy import MeshyGenerator
     from t2a.generators.parametric.backend import ParametricGenerator
 
     register(ParametricGenerator())
     register(FileGenerator())
+    register(MeshyGenerator())
+    register(HttpGenerator())
