@@ -146,12 +146,12 @@ def test_meshy_missing_key_names_the_variable(monkeypatch):
 
 def test_meshy_refused_request_says_why_without_the_key(server, meshy, monkeypatch):
     server.mode = "refuse"
-    with pytest.raises(t2a.GeneratorError, match="HTTP 402.*Insufficient credits") as info:
+    with pytest.raises(t2a.GeneratorError, match=r"HTTP 402.*Insufficient credits") as info:
         t2a.generate("a chair", generator="meshy", **meshy)
     assert KEY not in str(info.value)
     monkeypatch.setenv("MESHY_API_KEY", "msy-wrong")
     server.mode = "ok"
-    with pytest.raises(t2a.GeneratorError, match="HTTP 401.*Invalid API key") as info:
+    with pytest.raises(t2a.GeneratorError, match=r"HTTP 401.*Invalid API key") as info:
         t2a.generate("a chair", generator="meshy", **meshy)
     assert "msy-wrong" not in str(info.value)
 
@@ -206,7 +206,7 @@ def test_http_generator_sends_a_token(server, monkeypatch):
 
 def test_http_generator_server_error(server):
     server.mode = "error"
-    with pytest.raises(t2a.GeneratorError, match="HTTP 500.*CUDA out of memory"):
+    with pytest.raises(t2a.GeneratorError, match=r"HTTP 500.*CUDA out of memory"):
         t2a.generate("a lamp", generator="http", url=server.url + "/generate")
 
 
