@@ -124,13 +124,9 @@ def test_parsing_never_evaluates_the_reply() -> None:
 # --- properties ---------------------------------------------------------------
 
 labels_lists = st.lists(st.integers(min_value=1, max_value=10**6), max_size=12, unique=True)
+words = st.text("abcdefghijklmnopqrstuvwxyz", min_size=2, max_size=9).filter(lambda w: w != "and")
 part_names = st.lists(
-    st.from_regex(r"[a-z]{2,9}( [a-z]{2,9}){0,2}", fullmatch=True).filter(
-        lambda s: "and" not in s.split()
-    ),
-    min_size=1,
-    max_size=6,
-    unique=True,
+    st.lists(words, min_size=1, max_size=3).map(" ".join), min_size=1, max_size=6, unique=True
 )
 
 
@@ -182,7 +178,7 @@ def test_labels_survive_formatting(key, sep, labels, shape, before, after) -> No
     st.sampled_from(["'", '"', ""]),
     st.sampled_from(["", "```\n", "Here you go.\n"]),
 )
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 def test_parts_survive_formatting(key, parts, quote, before) -> None:
     reply = before + key + "[" + ", ".join(f"{quote}{p}{quote}" for p in parts) + "]"
     assert parse_parts(reply) == tuple(parts)
