@@ -11,6 +11,7 @@ nav:
   - Architecture: architecture.md
   - Core models: models.md
   - Writing a plugin: plugins.md
+  - Generators: generators.md
   - VLM tasks and providers: vlm.md
   - Assigners and feedback: assigners.md
   - Performance: performance.md
