@@ -282,3 +282,34 @@ def test_the_vlm_assigner_speaks_through_each_sdk(name: str, keyed: str) -> None
     assert correction[0][2] == [("image/png", front), ("image/png", back)]
     assert correction[1][1] == "Labels = [9]" and "2, 5" in correction[2][1]
     assert all(s.system == prompts.LABELS_SYSTEM for s in sent[1:])
+
+
+def test_a_refused_call_leaves_no_key_in_the_run_log(name: str, keyed: str, tmp_path) -> None:
+    import numpy as np
+
+    from t2a.models import FaceRegion, LabeledFaces
+    from t2a.providers import read_log
+    from t2a.reason.context import AssignContext, Images
+    from t2a.reason.vlm import VLMAssigner
+
+    region = FaceRegion(
+        label=1,
+        direction="+z",
+        faces=np.array([[0, 0, 0]], dtype=np.int32),
+        plane=0.1,
+        area=0.01,
+        centroid=np.array([0.05, 0.05, 0.1]),
+    )
+    faces = LabeledFaces(regions=(region,), pitch=0.1, origin=np.zeros(3), grid_shape=(1, 1, 1))
+    wire = WIRES[name]
+    log = tmp_path / "vlm_log.jsonl"
+    with WireServer([Reply(403, wire.error(403, f"key {keyed} is revoked"))]) as server:
+        options = {"provider": name, "base_url": wire.base_url(server.url), "log": log}
+        ctx = AssignContext(prompt="a box", faces=faces, options=options)
+        ctx.with_images(Images(view=png((1, 2, 3)), labels=(png((3, 2, 1)),)))
+        with pytest.raises(t2a.ProviderError) as info:
+            VLMAssigner().assign(ctx)
+    assert keyed not in str(info.value)
+    (entry,) = read_log(log)
+    assert entry.reply is None and "403" in (entry.error or "")
+    assert keyed not in log.read_text()
