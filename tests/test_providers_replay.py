@@ -166,3 +166,14 @@ def test_call_with_retries_leaves_foreign_errors_alone() -> None:
         sleep=waits.append,
     )
     assert result == "done" and len(waits) == 2 and waits[1] == 0.3  # capped at max_wait
+
+
+def test_a_missing_sdk_names_the_extra_to_install(monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    from t2a.providers import OpenAIVLM
+
+    monkeypatch.setenv("OPENAI_API_KEY", "sk-test-0123456789")
+    monkeypatch.setitem(sys.modules, "openai", None)  # importing it now fails
+    with pytest.raises(t2a.ProviderError, match=r"pip install 't2a\[openai\]'"):
+        OpenAIVLM().complete("s", "u")
