@@ -5,9 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import trimesh
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import t2a
 from t2a.generators import CATEGORIES, build_mesh
+from t2a.generators.parametric import PartsBuilder
 
 PAPER_PROMPTS = {
     "Make me a chair": {"seat", "backrest", "leg"},
@@ -145,3 +148,40 @@ def test_chair_voxels_show_a_seat_and_a_back():
 def test_bad_seed_is_a_prompt_error():
     with pytest.raises(t2a.PromptError, match="seed"):
         build_mesh("a chair", seed=-1)
+
+
+WORDS = ["tall", "low", "wide", "narrow", "small", "large", "deep", "round", "square", "long"]
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.sampled_from(sorted(CATEGORIES)),
+    st.integers(0, 2**32 - 1),
+    st.lists(st.sampled_from(WORDS), max_size=3, unique=True),
+)
+def test_any_category_seed_and_words_give_a_sound_mesh(category, seed, words):
+    prompt = " ".join(["a", *words, category])
+    mesh = build_mesh(prompt, seed=seed, sections=12)
+    assert np.isfinite(mesh.vertices).all()
+    assert mesh.bounds[0, 2] == pytest.approx(0.0, abs=1e-9)
+    assert mesh.extents.min() > 0.05 and mesh.extents.max() < 3.5
+    assert mesh.face_part is not None and (mesh.face_part >= 0).all()
+    assert build_mesh(prompt, seed=seed, sections=12) == mesh
+
+
+@given(
+    st.lists(st.floats(0.01, 1.0), min_size=2, max_size=8),
+    st.floats(0.002, 0.01),
+    st.integers(6, 40),
+)
+def test_revolved_walls_are_closed_solids(radii, wall, sections):
+    heights = np.linspace(0.0, 0.1 * len(radii), len(radii))
+    outer = np.column_stack([radii, heights])
+    inner = np.column_stack([np.asarray(radii) - wall, heights])[::-1]
+    builder = PartsBuilder(sections=sections)
+    builder.revolve("wall", np.vstack([outer, inner]))
+    builder.frustum("bottom", radii[0], radii[0] * 0.5, 0.0, 0.02)
+    mesh = builder.build()
+    tm = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
+    for body in tm.split(only_watertight=False):
+        assert body.is_watertight and body.volume > 0

@@ -180,3 +180,32 @@ def test_sizes_in_any_unit(unit, amount, word, glued):
 def test_extra_words_do_not_matter(extra, noun):
     text = " ".join(["a", *extra, noun, *extra])
     assert read_request(text).category == read_request(f"a {noun}").category
+
+
+@pytest.mark.parametrize(
+    ("text", "category"),
+    [
+        ("Can you make a place to put my books?", "shelf"),
+        ("I need somewhere to sit", "chair"),
+        ("something for my flowers", "vase"),
+        ("a little light for the hallway", "lamp"),
+    ],
+)
+def test_hints_when_no_object_is_named(text, category):
+    assert read_request(text).category == category
+
+
+def test_a_named_object_beats_a_hint():
+    assert read_request("a light table").category == "table"
+    assert read_request("a box for books").category == "box"
+
+
+@given(st.text(max_size=80))
+def test_any_text_is_read_or_refused_with_a_prompt_error(text):
+    try:
+        request = read_request(text)
+    except t2a.PromptError as exc:
+        assert str(exc)
+    else:
+        assert request.category in CATEGORIES
+        assert all(0.01 <= v <= 10.0 for v in request.sizes.values())

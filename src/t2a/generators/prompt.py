@@ -178,6 +178,8 @@ _CATEGORY_WORDS: dict[str, tuple[str, Preset]] = {
     "urn": ("vase", {}),
     "amphora": ("vase", {}),
     "planter": ("vase", {"variant": "planter"}),
+    "planter box": ("vase", {"variant": "planter", "shape": "square"}),
+    "window box": ("vase", {"variant": "planter", "shape": "rectangular"}),
     "flowerpot": ("vase", {"variant": "planter"}),
     "flower pot": ("vase", {"variant": "planter"}),
     "plant pot": ("vase", {"variant": "planter"}),
@@ -195,6 +197,24 @@ _CATEGORY_WORDS: dict[str, tuple[str, Preset]] = {
     "trunk": ("box", {"features": {"lid": True}}),
     "container": ("box", {}),
     "tote": ("box", {}),
+}
+
+# Words that hint at an object without naming it, used only when no name is found:
+# "somewhere to sit" is a chair, "a place for my books" a shelf.
+_HINTS: dict[str, tuple[str, Preset]] = {
+    "seating": ("chair", {}),
+    "sit": ("chair", {}),
+    "sitting": ("chair", {}),
+    "book": ("shelf", {"variant": "bookcase"}),
+    "novel": ("shelf", {"variant": "bookcase"}),
+    "flower": ("vase", {}),
+    "bouquet": ("vase", {}),
+    "plant": ("vase", {"variant": "planter"}),
+    "lighting": ("lamp", {}),
+    "light": ("lamp", {}),
+    "reading": ("lamp", {}),
+    "dining": ("table", {"variant": "dining"}),
+    "waste": ("trash can", {}),
 }
 
 _ONES = (
@@ -256,6 +276,7 @@ _ADJECTIVES: dict[str, str] = {
     **dict.fromkeys(["deep", "deeper"], "deep"),
     **dict.fromkeys(["shallow", "flat"], "shallow"),
     **dict.fromkeys(["long", "longer", "lengthy"], "long"),
+    **dict.fromkeys(["kid", "child", "children", "toddler", "childrens", "kiddie"], "small"),
 }
 
 _SHAPES: dict[str, str] = {
@@ -337,7 +358,7 @@ _IRREGULAR = {
 
 def _vocabulary() -> set[str]:
     words: set[str] = set()
-    for phrase in _CATEGORY_WORDS:
+    for phrase in (*_CATEGORY_WORDS, *_HINTS):
         words.update(phrase.split())
     for table in (_UNITS, _DIMENSIONS, _ADJECTIVES, _SHAPES, _FEATURES, _COUNT_NOUNS):
         words.update(table)
@@ -498,7 +519,7 @@ def read_request(text: str) -> Request:
     if found is None:
         raise _unknown_object(text)
     start, end, phrase = found
-    category, preset = _CATEGORY_WORDS[phrase]
+    category, preset = _CATEGORY_WORDS.get(phrase) or _HINTS[phrase]
     used.update(range(start, end))
     features = dict(preset.get("features", {}))
     features.update(_read_features(words, used))
@@ -545,7 +566,8 @@ def _find_category(words: list[str], counted: set[int]) -> tuple[int, int, str] 
         chosen.append((start, end, phrase))
         taken |= span
     if not chosen:
-        return None
+        hints = [(i, i + 1, w) for i, w in enumerate(words) if w in _HINTS]
+        return hints[0] if hints else None
 
     def rank(match: tuple[int, int, str]) -> tuple[int, int, int]:
         start, end, _ = match

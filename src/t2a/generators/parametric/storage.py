@@ -85,7 +85,7 @@ def _round_vessel(
         b.frustum("lid", r1 + 0.012, r1 * 0.85, h, h + 0.03)
 
 
-def _square_vessel(
+def square_vessel(
     b: PartsBuilder,
     w: float,
     d: float,
@@ -142,7 +142,7 @@ def trash_can(request: Request, rng: np.random.Generator, b: PartsBuilder) -> No
     wall = uniform(rng, 0.008, 0.012)
     rim_h = uniform(rng, 0.02, 0.03)
     if square:
-        _square_vessel(b, dims.width, dims.depth, dims.height, wall, 0.015, rim_h, lid)
+        square_vessel(b, dims.width, dims.depth, dims.height, wall, 0.015, rim_h, lid)
         return
     r1 = dims.width / 2
     r0 = r1 / uniform(rng, 1.0, 1.15)
@@ -164,4 +164,4 @@ def box(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         return
     slats = int(rng.integers(2, 4)) if crate else 0
     rim_h = 0.0 if crate else uniform(rng, 0.0, 0.02)
-    _square_vessel(b, dims.width, dims.depth, dims.height, wall, wall, rim_h, lid, slats)
+    square_vessel(b, dims.width, dims.depth, dims.height, wall, wall, rim_h, lid, slats)

@@ -10,6 +10,7 @@ import numpy as np
 
 from t2a.generators.parametric.parts import PartsBuilder
 from t2a.generators.parametric.sizing import resolve, uniform
+from t2a.generators.parametric.storage import square_vessel
 from t2a.generators.prompt import Request
 
 __all__ = ["bowl", "vase"]
@@ -50,10 +51,19 @@ def bowl(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
 
 
 def vase(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
-    """A vase (belly, neck and lip) or, for a planter, a straight tapered pot."""
+    """A vase (belly, neck and lip) or, for a planter, a straight tapered pot (or a box)."""
     planter = request.variant == "planter"
     wall = uniform(rng, 0.008, 0.012)
     bottom_t = 0.015
+    if planter and request.shape in ("square", "rectangular"):
+        square = request.shape == "square"
+        dims = resolve(
+            request, rng, (0.45, 0.6) if square else (0.7, 0.9), (0.3, 0.4), (0.3, 0.4),
+            round_=square,
+        )  # fmt: skip
+        rim_h = uniform(rng, 0.015, 0.025)
+        square_vessel(b, dims.width, dims.depth, dims.height, wall, bottom_t, rim_h, False)
+        return
     if planter:
         dims = resolve(request, rng, (0.40, 0.50), (0.40, 0.50), (0.35, 0.45), round_=True)
         r_top = dims.width / 2
