@@ -7,15 +7,25 @@ import warnings
 import numpy as np
 import pytest
 import trimesh
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy import ndimage
 
 import t2a
+from discretize_shapes import box, box_between, chair, cup, l_shape, with_parts
+from t2a.discretize import as_mesh
 from t2a.models import Mesh
 
 
-def box(extents, centre=(0.0, 0.0, 0.0)) -> trimesh.Trimesh:
-    b = trimesh.creation.box(extents=extents)
-    b.apply_translation(np.asarray(centre, float))
-    return b
+def quiet_voxelize(mesh, pitch, **options):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", t2a.T2AWarning)
+        return t2a.voxelize(mesh, pitch, **options)
+
+
+def one_structure_on_the_ground(grid: t2a.VoxelGrid) -> bool:
+    _, count = ndimage.label(grid.occupancy, structure=ndimage.generate_binary_structure(3, 1))
+    return count == 1 and grid.occupancy[:, :, 0].any()
 
 
 @pytest.mark.parametrize(
@@ -25,16 +35,43 @@ def box(extents, centre=(0.0, 0.0, 0.0)) -> trimesh.Trimesh:
         ((0.4, 0.4, 0.4), 0.1, (4, 4, 4)),
         ((0.5, 0.3, 0.7), 0.1, (5, 3, 7)),
         ((0.6, 0.2, 0.2), 0.05, (12, 4, 4)),
+        ((0.03, 0.09, 0.27), 0.03, (1, 3, 9)),
     ],
 )
 def test_box_of_whole_pitches_becomes_exactly_that_many_cubes(extents, pitch, cells):
-    grid = t2a.voxelize(t2a.normalize(box(extents)), pitch)
+    grid = quiet_voxelize(t2a.normalize(box(extents)), pitch)
     assert grid.shape == cells
     assert grid.count == int(np.prod(cells))
+    assert grid.pitch == pitch
+
+
+def test_a_finely_triangulated_box_gives_the_same_cubes():
+    coarse = box((0.4, 0.3, 0.2))
+    fine = coarse.subdivide().subdivide().subdivide()
+    a = quiet_voxelize(t2a.normalize(coarse), 0.1)
+    b = quiet_voxelize(t2a.normalize(fine), 0.1)
+    assert a == b
+    assert a.count == 24
+
+
+def test_the_l_shape_has_exactly_its_five_cubes():
+    grid = quiet_voxelize(t2a.normalize(l_shape()), 0.1)
+    assert grid.shape == (3, 1, 3)
+    expected = np.zeros((3, 1, 3), bool)
+    expected[:, 0, 0] = True
+    expected[0, 0, :] = True
+    assert np.array_equal(grid.occupancy, expected)
+
+
+def test_the_l_shape_from_overlapping_boxes_is_the_same():
+    soup = trimesh.util.concatenate(
+        [box_between((0, 0, 0), (0.3, 0.1, 0.1)), box_between((0, 0, 0.1), (0.1, 0.1, 0.3))]
+    )
+    assert quiet_voxelize(t2a.normalize(soup), 0.1) == quiet_voxelize(t2a.normalize(l_shape()), 0.1)
 
 
 def test_grid_rests_on_the_plate_and_is_centred_on_the_origin():
-    grid = t2a.voxelize(t2a.normalize(box((0.3, 0.2, 0.2), centre=(5, -3, 7))), 0.1)
+    grid = quiet_voxelize(t2a.normalize(box((0.3, 0.2, 0.2), centre=(5, -3, 7))), 0.1)
     assert grid.origin[2] == pytest.approx(0.05)
     centres = grid.centers()
     assert centres[:, 2].min() == pytest.approx(0.05)
@@ -42,3 +79,222 @@ def test_grid_rests_on_the_plate_and_is_centred_on_the_origin():
     # odd count: a cell centre on the origin; even count: a cell boundary
     assert np.isclose(centres[:, 0], 0.0).any()
     assert not np.isclose(centres[:, 1], 0.0).any()
+
+
+def test_an_object_between_whole_pitches_takes_the_fewest_cells_symmetrically():
+    grid = quiet_voxelize(t2a.normalize(box((0.24, 0.26, 0.1))), 0.1)
+    assert grid.shape == (3, 3, 1)
+    assert grid.centers()[:, :2].mean(axis=0) == pytest.approx([0, 0], abs=1e-12)
+
+
+def test_thin_features_stay_at_least_one_cube_thick():
+    top = box_between((-0.3, -0.2, 0.69), (0.3, 0.2, 0.70))  # a 1 cm tabletop
+    legs = [
+        box_between((x, y, 0), (x + 0.03, y + 0.03, 0.69))  # 3 cm legs
+        for x in (-0.3, 0.27)
+        for y in (-0.2, 0.17)
+    ]
+    grid = quiet_voxelize(t2a.normalize(trimesh.util.concatenate([top, *legs])), 0.1)
+    assert grid.shape == (6, 4, 7)
+    assert grid.occupancy[:, :, 6].all()  # the whole top, one layer
+    assert grid.occupancy[:, :, :6].sum() == 4 * 6  # one column of cubes per leg
+    assert one_structure_on_the_ground(grid)
+
+
+def test_an_open_sheet_becomes_one_layer():
+    sheet = Mesh(
+        vertices=[[0, 0, 0], [0.5, 0, 0], [0.5, 0.3, 0], [0, 0.3, 0]],
+        faces=[[0, 1, 2], [0, 2, 3]],
+    )
+    grid = quiet_voxelize(sheet, 0.1)
+    assert grid.shape == (5, 3, 1)
+    assert grid.count == 15
+
+
+def test_a_thin_tray_thinner_than_a_cube_is_one_layer():
+    tray = box((0.4, 0.3, 0.06))
+    grid = quiet_voxelize(t2a.normalize(tray), 0.1)
+    assert grid.shape == (4, 3, 1)
+    assert grid.count == 12
+
+
+def test_closed_interiors_are_filled_and_open_ones_are_not():
+    ball = trimesh.creation.icosphere(subdivisions=4, radius=0.5)
+    grid = quiet_voxelize(t2a.normalize(ball), 0.1)
+    assert grid.occupancy[5, 5, 5]  # the centre
+    # every cell the surface crosses, and all inside it: more than the volume, less than the box
+    assert 4 / 3 * np.pi * 0.5**3 / 0.1**3 < grid.count < 1000
+    hollow = quiet_voxelize(t2a.normalize(ball), 0.1, fill=False)
+    assert not hollow.occupancy[5, 5, 5]
+    open_cup = quiet_voxelize(t2a.normalize(cup()), 0.05)
+    nx, ny, nz = open_cup.shape
+    assert not open_cup.occupancy[nx // 2, ny // 2, nz - 1]  # the inside of the cup stays empty
+    assert open_cup.occupancy[nx // 2, ny // 2, 0]  # its bottom is there
+
+
+def test_an_open_box_missing_its_top_keeps_its_inside_empty():
+    closed = box((0.5, 0.5, 0.5))
+    normals = closed.face_normals
+    open_box = trimesh.Trimesh(closed.vertices, closed.faces[normals[:, 2] < 0.5])
+    grid = quiet_voxelize(t2a.normalize(open_box), 0.1)
+    assert grid.shape == (5, 5, 5)
+    assert grid.count == 125 - 3 * 3 * 4
+
+
+def test_part_names_flow_to_cells_by_majority_and_to_filled_cells_by_nearest():
+    grid = quiet_voxelize(t2a.normalize(chair(width=0.5, leg=0.1)), 0.1)
+    assert set(grid.part_names) == {"backrest", "leg", "seat"}
+    assert grid.part_of((0, 0, 0)) == "leg"
+    assert grid.part_of((2, 2, 3)) == "seat"  # inside the seat slab
+    assert grid.part_of((2, 4, 5)) == "backrest"
+    assert grid.part_of((2, 2, 0)) is None  # empty cell
+
+
+def test_a_thick_part_is_filled_with_its_own_name():
+    slab = with_parts(
+        [
+            ("base", box_between((0, 0, 0), (0.5, 0.5, 0.5))),
+            ("knob", box((0.1, 0.1, 0.1), (0.25, 0.25, 0.55))),
+        ]
+    )
+    grid = quiet_voxelize(slab, 0.1)
+    assert grid.part_of((2, 2, 2)) == "base"
+    assert grid.part_of((2, 2, 5)) == "knob"
+
+
+def floating_pair() -> trimesh.Trimesh:
+    return trimesh.util.concatenate(
+        [box_between((0, 0, 0), (0.3, 0.3, 0.3)), box_between((0, 0, 0.5), (0.2, 0.1, 0.6))]
+    )
+
+
+def test_loose_islands_are_dropped_with_a_warning_that_counts_their_cubes():
+    with pytest.warns(
+        t2a.T2AWarning, match=r"1 loose island\(s\) holding 2 cube\(s\) were dropped"
+    ):
+        grid = t2a.voxelize(t2a.normalize(floating_pair()), 0.1)
+    assert grid.count == 27
+    assert grid.shape == (3, 3, 3)  # cropped to what is left
+    assert one_structure_on_the_ground(grid)
+
+
+def test_loose_islands_can_be_joined_by_a_bridge():
+    with pytest.warns(t2a.T2AWarning, match=r"joined .* by 2 added cube"):
+        grid = t2a.voxelize(t2a.normalize(floating_pair()), 0.1, islands="join")
+    assert grid.count == 27 + 2 + 2
+    assert one_structure_on_the_ground(grid)
+
+
+def test_loose_islands_can_be_kept_with_a_warning():
+    with pytest.warns(t2a.T2AWarning, match="kept"):
+        grid = t2a.voxelize(t2a.normalize(floating_pair()), 0.1, islands="keep")
+    assert grid.count == 29
+    assert not one_structure_on_the_ground(grid)
+
+
+def test_a_second_grounded_body_is_an_island_too():
+    two = trimesh.util.concatenate(
+        [box_between((0, 0, 0), (0.3, 0.3, 0.3)), box_between((0.5, 0, 0), (0.6, 0.1, 0.1))]
+    )
+    with pytest.warns(t2a.T2AWarning, match="holding 1 cube"):
+        grid = t2a.voxelize(t2a.normalize(two), 0.1)
+    assert grid.count == 27
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.tuples(*[st.floats(-0.5, 0.5)] * 3), st.tuples(*[st.floats(0.12, 0.4)] * 3)),
+        min_size=1,
+        max_size=6,
+    ),
+    st.sampled_from(["drop", "join"]),
+)
+def test_the_result_is_always_one_structure_standing_on_the_ground(boxes, mode):
+    soup = trimesh.util.concatenate([box(size, centre) for centre, size in boxes])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", t2a.T2AWarning)
+        grid = t2a.voxelize(t2a.normalize(soup), 0.1, islands=mode)
+    assert one_structure_on_the_ground(grid)
+
+
+def test_over_budget_says_which_pitch_fits_and_that_pitch_fits():
+    mesh = t2a.normalize(box((1.0, 1.0, 1.0)))
+    with pytest.raises(t2a.DiscretizationError, match="a pitch of about") as info:
+        t2a.voxelize(mesh, 0.05, max_cubes=1000)
+    suggested = float(str(info.value).split("a pitch of about ")[1].split(" m")[0])
+    assert suggested > 0.05
+    assert t2a.voxelize(mesh, suggested, max_cubes=1000).count <= 1000
+
+
+def test_a_pitch_far_too_fine_is_refused_before_allocating():
+    with pytest.raises(t2a.DiscretizationError, match="use a pitch of at least"):
+        t2a.voxelize(t2a.normalize(box((1.0, 1.0, 1.0))), 1e-4, max_cubes=None)
+
+
+@pytest.mark.parametrize("pitch", [0, -0.1, float("nan"), float("inf"), "big"])
+def test_a_bad_pitch_is_refused(pitch):
+    with pytest.raises(t2a.DiscretizationError, match="pitch"):
+        t2a.voxelize(t2a.normalize(box((1, 1, 1))), pitch)
+
+
+def test_a_pitch_larger_than_the_object_everywhere_is_refused():
+    with pytest.raises(t2a.DiscretizationError, match="larger than the object"):
+        t2a.voxelize(t2a.normalize(box((0.3, 0.2, 0.1))), 0.5)
+
+
+def test_a_mesh_not_in_the_build_frame_is_refused():
+    mesh = as_mesh(box((1, 1, 1))).model_copy(update={"up": "+y"})
+    with pytest.raises(t2a.DiscretizationError, match="normalize"):
+        t2a.voxelize(mesh, 0.1)
+
+
+def test_bad_meshes_and_options_raise_specific_errors():
+    with pytest.raises(t2a.MeshError, match="empty"):
+        t2a.voxelize(Mesh(vertices=np.zeros((0, 3)), faces=np.zeros((0, 3), int)), 0.1)
+    with pytest.raises(t2a.MeshError, match="degenerate"):
+        t2a.voxelize(Mesh(vertices=[[0, 0, 0], [1, 1, 1], [2, 2, 2]], faces=[[0, 1, 2]]), 0.1)
+    inf = trimesh.Trimesh(
+        vertices=[[0, 0, 0], [1, 0, 0], [0, np.inf, 0]], faces=[[0, 1, 2]], process=False
+    )
+    with pytest.raises(t2a.MeshError, match="NaN or infinite"):
+        t2a.voxelize(inf, 0.1)
+    with pytest.raises(t2a.DiscretizationError, match="islands"):
+        t2a.voxelize(t2a.normalize(box((1, 1, 1))), 0.1, islands="float")
+    with pytest.raises(t2a.DiscretizationError, match="max_cubes"):
+        t2a.voxelize(t2a.normalize(box((1, 1, 1))), 0.1, max_cubes=0)
+
+
+def test_accepts_a_trimesh_directly():
+    grid = quiet_voxelize(box_between((-0.15, -0.1, 0), (0.15, 0.1, 0.1)), 0.1)
+    assert grid.count == 6
+
+
+def test_the_grid_round_trips_through_json():
+    grid = quiet_voxelize(t2a.normalize(chair()), 0.1)
+    assert t2a.VoxelGrid.model_validate_json(grid.model_dump_json()) == grid
+
+
+@pytest.mark.parametrize(
+    ("name", "pitch"),
+    [("open_box_bin.stl", 0.05), ("cube_bookcase.obj", 0.1), ("oval_coffee_table.obj", 0.05)],
+)
+def test_the_shared_real_meshes_become_one_structure(shared_meshes, name, pitch):
+    mesh = t2a.normalize(trimesh.load(shared_meshes / name, force="mesh"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", t2a.T2AWarning)
+        grid = t2a.voxelize(mesh, pitch)
+    assert one_structure_on_the_ground(grid)
+    expected = np.ceil(mesh.extents / pitch - 1e-6)
+    assert np.all(np.array(grid.shape) <= expected)
+    assert np.all(np.array(grid.shape) >= expected - 1)
+
+
+def test_the_open_bin_is_a_floor_and_a_ring_of_walls(shared_meshes):
+    mesh = t2a.normalize(trimesh.load(shared_meshes / "open_box_bin.stl", force="mesh"))
+    grid = quiet_voxelize(mesh, 0.05)
+    assert grid.shape == (4, 4, 2)
+    assert grid.occupancy[:, :, 0].all()
+    ring = np.ones((4, 4), bool)
+    ring[1:3, 1:3] = False
+    assert np.array_equal(grid.occupancy[:, :, 1], ring)

@@ -7,6 +7,7 @@ wrong with the input and what to do.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -15,7 +16,7 @@ from pydantic import ValidationError
 from t2a.errors import MeshError
 from t2a.models import Mesh
 
-__all__ = ["as_mesh", "triangles"]
+__all__ = ["Triangles", "as_mesh", "triangles"]
 
 
 def as_mesh(mesh: Any) -> Mesh:
@@ -87,31 +88,75 @@ def as_mesh(mesh: Any) -> Mesh:
         raise MeshError(f"the mesh is malformed: {exc}") from exc
 
 
-def triangles(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
-    """The mesh's non-degenerate triangles and their indices.
+@dataclass(frozen=True)
+class Triangles:
+    """The usable triangles of a mesh, laid out for fast vectorized passes.
+
+    Arrays are "structure of arrays": one contiguous row per coordinate, so
+    that every pass over the triangles reads contiguous memory.
+
+    Attributes:
+        corners: (3, 3, m) float: ``corners[k, c]`` is coordinate ``c`` of
+            corner ``k`` of every triangle (mesh units).
+        keep: (m,) indices of these faces in ``mesh.faces``.
+        cross: (3, m) cross product of the edges from corner 0 (along the
+            right-hand normal, length twice the area).
+        lo: minimum corner of the bounding box of the faces' vertices.
+        hi: maximum corner of that box.
+    """
+
+    corners: np.ndarray
+    keep: np.ndarray
+    cross: np.ndarray
+    lo: np.ndarray
+    hi: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.corners.shape[2])
+
+
+def triangles(mesh: Mesh) -> Triangles:
+    """The mesh's non-degenerate triangles.
 
     A triangle is degenerate when its area is below ``1e-12`` times the squared
     diagonal of the bounding box of the used vertices (zero area up to rounding).
-
-    Returns:
-        ``(tri, keep)``: ``tri`` is an (m, 3, 3) float array of corner
-        coordinates (mesh units), ``keep`` the (m,) indices of those faces in
-        ``mesh.faces``.
+    Vertices that no face uses do not count for the bounding box.
 
     Raises:
         MeshError: the mesh has no faces, or every face is degenerate.
     """
     if len(mesh.faces) == 0:
         raise MeshError("the mesh is empty (no triangles); give a mesh with at least one face")
-    tri = mesh.vertices[mesh.faces]
-    lo = tri.reshape(-1, 3).min(axis=0)
-    hi = tri.reshape(-1, 3).max(axis=0)
+    vt = np.ascontiguousarray(mesh.vertices.T)
+    ft = np.ascontiguousarray(mesh.faces.T)
+    corners = np.empty((3, 3, ft.shape[1]))
+    for k in range(3):
+        for c in range(3):
+            np.take(vt[c], ft[k], out=corners[k, c])
+    lo = corners.min(axis=(0, 2))
+    hi = corners.max(axis=(0, 2))
     diag2 = float(np.sum((hi - lo) ** 2))
-    doubled = np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
-    keep = np.flatnonzero(doubled > 2e-12 * diag2) if diag2 > 0 else np.zeros(0, np.int64)
-    if len(keep) == 0:
+    u = corners[1] - corners[0]
+    v = corners[2] - corners[0]
+    cross = np.empty_like(u)
+    np.subtract(u[1] * v[2], u[2] * v[1], out=cross[0])
+    np.subtract(u[2] * v[0], u[0] * v[2], out=cross[1])
+    np.subtract(u[0] * v[1], u[1] * v[0], out=cross[2])
+    doubled2 = cross[0] ** 2 + cross[1] ** 2 + cross[2] ** 2
+    good = doubled2 > (2e-12 * diag2) ** 2 if diag2 > 0 else np.zeros(ft.shape[1], dtype=bool)
+    if not good.any():
         raise MeshError(
             f"all {len(mesh.faces)} faces of the mesh are degenerate (zero area): "
             "the mesh has no surface to discretize; check the export"
         )
-    return tri[keep], keep
+    if good.all():
+        return Triangles(corners, np.arange(ft.shape[1]), cross, lo, hi)
+    keep = np.flatnonzero(good)
+    corners = np.ascontiguousarray(corners[:, :, keep])
+    return Triangles(
+        corners,
+        keep,
+        np.ascontiguousarray(cross[:, keep]),
+        corners.min(axis=(0, 2)),
+        corners.max(axis=(0, 2)),
+    )

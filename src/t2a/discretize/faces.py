@@ -40,6 +40,8 @@ DEFAULT_APPROACH_DISTANCE = 0.15
 #: Direction ranks of the label order.
 LABEL_ORDER: tuple[str, ...] = ("+z", "+x", "-x", "+y", "-y", "-z")
 
+_REASONS: tuple[str | None, ...] = (None, ENCLOSED, DOWNWARD, INWARD)
+
 _ORDER_TEXT = "direction +z,+x,-x,+y,-y; centroid z descending; centroid y, x ascending"
 
 
@@ -97,7 +99,8 @@ def label_faces(
     part_names = grid.part_names
     voxel_part = grid.voxel_part if grid.voxel_part is not None and part_names else None
 
-    found: list[dict[str, Any]] = []
+    rank = {d: LABEL_ORDER.index(d) for d in DIRECTIONS}
+    batches: list[dict[str, Any]] = []
     for d, direction in enumerate(DIRECTIONS):
         axis, sign = d // 2, int(NORMALS[d, d // 2])
         ext = exterior_faces(occ, d)
@@ -109,12 +112,12 @@ def label_faces(
         order = np.argsort(ids, kind="stable")
         sizes = np.bincount(ids, minlength=count)
         faces = np.stack(coords, axis=1)[order].astype(np.int32)
-        groups = np.split(faces, np.cumsum(sizes)[:-1])
+        faces.setflags(write=False)
+        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
         means = (
             np.stack([np.bincount(ids, weights=c, minlength=count) for c in coords], axis=1)
             / sizes[:, None]
         )
-        centroids = origin + pitch * (means + 0.5 * NORMALS[d])
         front = tuple(c + 1 + int(NORMALS[d, a]) for a, c in enumerate(coords))
         enclosed = np.bincount(ids, weights=voids[front], minlength=count) > 0
         if axis < 2:
@@ -122,54 +125,73 @@ def label_faces(
             share = np.bincount(ids, weights=blocked, minlength=count) / sizes
         else:
             share = np.zeros(count)
-        parts = _region_parts(ids, coords, voxel_part, part_names, count)
-        for r in range(count):
-            if enclosed[r]:
-                reason: str | None = ENCLOSED
-            elif direction == "-z":
-                reason = DOWNWARD
-            elif share[r] > blocked_fraction:
-                reason = INWARD
-            else:
-                reason = None
-            face_list = groups[r]
-            found.append(
-                {
-                    "direction": direction,
-                    "faces": face_list,
-                    "plane": float(origin[axis] + pitch * (face_list[0, axis] + 0.5 * sign)),
-                    "area": float(len(face_list) * pitch * pitch),
-                    "centroid": centroids[r],
-                    "parts": parts[r],
-                    "reason": reason,
-                }
-            )
+        reason = np.where(
+            enclosed,
+            1,
+            np.where(direction == "-z", 2, np.where(share > blocked_fraction, 3, 0)),
+        )
+        batches.append(
+            {
+                "direction": np.full(count, d),
+                "rank": np.full(count, rank[direction]),
+                "faces": [faces[a : a + n] for a, n in zip(starts.tolist(), sizes.tolist())],
+                "sizes": sizes,
+                "plane": origin[axis] + pitch * (faces[starts, axis] + 0.5 * sign),
+                "centroid": origin + pitch * (means + 0.5 * NORMALS[d]),
+                "parts": _region_parts(ids, coords, voxel_part, part_names, count),
+                "reason": reason,
+            }
+        )
 
-    found.sort(
-        key=lambda f: (
-            f["reason"] is not None,
-            LABEL_ORDER.index(f["direction"]),
-            -round(float(f["centroid"][2]) / pitch, 6),
-            round(float(f["centroid"][1]) / pitch, 6),
-            round(float(f["centroid"][0]) / pitch, 6),
+    direction_of = np.concatenate([b["direction"] for b in batches])
+    reason_of = np.concatenate([b["reason"] for b in batches])
+    sizes_of = np.concatenate([b["sizes"] for b in batches])
+    plane_of = np.concatenate([b["plane"] for b in batches])
+    centroid_of = np.concatenate([b["centroid"] for b in batches])
+    centroid_of.setflags(write=False)
+    faces_of = [f for b in batches for f in b["faces"]]
+    parts_of = [p for b in batches for p in b["parts"]]
+    key = np.round(centroid_of / pitch, 6)
+    order = np.lexsort(
+        (
+            key[:, 0],
+            key[:, 1],
+            -key[:, 2],
+            np.concatenate([b["rank"] for b in batches]),
+            reason_of > 0,
         )
     )
-    regions = []
-    label = 0
-    for f in found:
-        reason = f.pop("reason")
-        if reason is None:
-            label += 1
-        regions.append(
-            FaceRegion(
-                label=label if reason is None else None,
-                reachable=reason is None,
-                reason=reason,
-                **f,
-            )
+    reachable = reason_of[order] == 0
+    labels_in_order = np.where(reachable, np.cumsum(reachable), 0).tolist()
+    order_list = order.tolist()
+    direction_list = direction_of.tolist()
+    plane_list = plane_of.tolist()
+    area_list = (sizes_of * (pitch * pitch)).tolist()
+    reason_list = reason_of.tolist()
+    # Every array below is built with the dtype, shape and read-only flag the
+    # model validates, so the regions are copied from one validated prototype
+    # without validating again (a fine grid has thousands of regions).
+    prototype = FaceRegion(
+        label=1, direction="+z", faces=faces_of[0], plane=0.0, area=1.0, centroid=[0, 0, 0]
+    )
+    regions = tuple(
+        prototype.model_copy(
+            update={
+                "label": lab or None,
+                "direction": DIRECTIONS[direction_list[i]],
+                "faces": faces_of[i],
+                "plane": plane_list[i],
+                "area": area_list[i],
+                "centroid": centroid_of[i],
+                "parts": parts_of[i],
+                "reachable": lab > 0,
+                "reason": _REASONS[reason_list[i]],
+            }
         )
+        for i, lab in zip(order_list, labels_in_order)
+    )
     return LabeledFaces(
-        regions=tuple(regions),
+        regions=regions,
         pitch=pitch,
         origin=origin,
         grid_shape=grid.shape,

@@ -61,7 +61,7 @@ def normalize(
             along z) asked to have a height.
     """
     m = as_mesh(mesh)
-    tri, _ = triangles(m)
+    surface = triangles(m)
     up_axis = m.up if up is None else up
     if up_axis not in UP_ROTATIONS:
         raise MeshError(f"unknown up axis {up_axis!r}; use one of {', '.join(UP_ROTATIONS)}")
@@ -69,8 +69,8 @@ def normalize(
     if unit not in UNIT_SCALE:
         raise MeshError(f"unknown units {unit!r}; use one of {', '.join(UNIT_SCALE)}")
     rot = UP_ROTATIONS[up_axis]
-    used = tri.reshape(-1, 3) @ rot.T
-    lo, hi = used.min(axis=0), used.max(axis=0)
+    corners = np.stack([surface.lo, surface.hi]) @ rot.T
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
     if height is None:
         scale = UNIT_SCALE[unit]
     else:

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from t2a.discretize.convert import Triangles
 from t2a.discretize.placement import TOLERANCE, GridPlacement
 from t2a.discretize.sampling import sample_surface
 
@@ -48,7 +49,7 @@ class SurfaceCells:
 
 
 def surface_cells(
-    tri: np.ndarray,
+    tris: Triangles,
     face_part: np.ndarray | None,
     n_parts: int,
     placement: GridPlacement,
@@ -58,7 +59,7 @@ def surface_cells(
     """Mark the cells of ``placement`` that the triangles ``tri`` pass through.
 
     Args:
-        tri: (m, 3, 3) triangle corners, metres, build frame.
+        tris: the triangles (metres, build frame).
         face_part: (m,) part index of each triangle (-1 for none), or None.
         n_parts: number of part names.
         placement: the grid.
@@ -71,17 +72,24 @@ def surface_cells(
     ncells = placement.cells
 
     # Triangles lying in an interior grid plane: their axis (or -1), plane index, normal sign.
-    t = (tri - lower) / pitch
-    plane_axis = np.full(len(tri), -1, dtype=np.int64)
-    plane_index = np.zeros(len(tri), dtype=np.int64)
+    m = len(tris)
+    plane_axis = np.full(m, -1, dtype=np.int64)
+    plane_index = np.zeros(m, dtype=np.int64)
+    normal_sign = np.zeros(m, dtype=np.int64)
+    cross = np.abs(tris.cross)
+    total = cross.sum(axis=0)
     for axis in range(3):
-        ta = t[:, :, axis]
-        k = np.rint(ta[:, 0])
-        on = (np.abs(ta - k[:, None]) < TOLERANCE).all(axis=1) & (k > 0) & (k < shape[axis])
-        plane_axis[on] = axis
-        plane_index[on] = k[on].astype(np.int64)
-    normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    normal_sign = np.sign(normal[np.arange(len(tri)), np.maximum(plane_axis, 0)]).astype(np.int64)
+        flat = np.flatnonzero(cross[axis] >= (1 - 1e-9) * total)
+        if len(flat) == 0:
+            continue
+        ta = (tris.corners[:, axis, flat] - lower[axis]) / pitch
+        k = np.rint(ta[0])
+        on = (np.abs(ta - k) < TOLERANCE).all(axis=0) & (k > 0) & (k < shape[axis])
+        rows = flat[on]
+        plane_axis[rows] = axis
+        plane_index[rows] = k[on].astype(np.int64)
+        normal_sign[rows] = np.sign(tris.cross[axis, rows]).astype(np.int64)
+    any_on_plane = bool((plane_axis >= 0).any())
 
     occupied = np.zeros(ncells, dtype=bool)
     with_parts = face_part is not None and n_parts > 0
@@ -91,21 +99,28 @@ def surface_cells(
     amb_axis: list[np.ndarray] = []
     amb_owner: list[np.ndarray] = []
     count = 0
-    for pts, owner in sample_surface(tri, spacing * pitch):
-        count += len(pts)
-        idx = np.floor((pts - lower) / pitch).astype(np.int64)
-        np.clip(idx, 0, shape - 1, out=idx)
-        axis = plane_axis[owner]
-        amb = axis >= 0
-        if amb.any():
-            rows = np.flatnonzero(amb)
-            idx[rows, axis[rows]] = plane_index[owner[rows]]
-            amb_high.append(idx[rows] @ strides)
-            amb_axis.append(axis[rows])
-            amb_owner.append(owner[rows])
-            keep = ~amb
-            idx, owner = idx[keep], owner[keep]
-        flat = idx @ strides
+    scale = 1.0 / pitch
+    top = shape - 1
+    for pts, chunk_owner in sample_surface(tris.corners, spacing * pitch):
+        owner = np.arange(m) if chunk_owner is None else chunk_owner
+        count += pts.shape[1]
+        idx = np.empty(pts.shape, dtype=np.int64)
+        for axis in range(3):
+            cell = (pts[axis] - lower[axis]) * scale
+            np.clip(cell, 0, top[axis], out=cell)
+            idx[axis] = cell  # truncation == floor for values >= 0
+        if any_on_plane:
+            sample_axis = plane_axis[owner]
+            amb = sample_axis >= 0
+            if amb.any():
+                rows = np.flatnonzero(amb)
+                idx[sample_axis[rows], rows] = plane_index[owner[rows]]
+                amb_high.append(_flat(idx[:, rows], strides))
+                amb_axis.append(sample_axis[rows])
+                amb_owner.append(owner[rows])
+                keep = ~amb
+                idx, owner = idx[:, keep], owner[keep]
+        flat = _flat(idx, strides)
         occupied[flat] = True
         if with_parts:
             flat_chunks.append(flat)
@@ -201,3 +216,8 @@ def _majority_part(
     has = counts[np.arange(len(cells)), best] > 0
     out[cells[has]] = best[has].astype(np.int16)
     return out
+
+
+def _flat(idx: np.ndarray, strides: np.ndarray) -> np.ndarray:
+    """C-order flat index of (3, k) cell indices."""
+    return idx[0] * strides[0] + idx[1] * strides[1] + idx[2] * strides[2]

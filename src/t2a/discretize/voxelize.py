@@ -91,9 +91,8 @@ def voxelize(
             f"the mesh is {m.up}-up in {m.units}; voxelize works in the build frame "
             "(z up, metres): call t2a.normalize(mesh) first"
         )
-    tri, keep = triangles(m)
-    lo = tri.reshape(-1, 3).min(axis=0)
-    hi = tri.reshape(-1, 3).max(axis=0)
+    tris = triangles(m)
+    lo, hi = tris.lo, tris.hi
     extent = hi - lo
     if (extent < pitch * (1 - TOLERANCE)).all():
         raise DiscretizationError(
@@ -111,9 +110,9 @@ def voxelize(
             f"more than the {MAX_GRID_CELLS} t2a allocates; use a pitch of at least {fit:g} m"
         )
 
-    face_part = None if m.face_part is None else m.face_part[keep]
+    face_part = None if m.face_part is None else m.face_part[tris.keep]
     n_parts = len(m.part_names) if face_part is not None and (face_part >= 0).any() else 0
-    surface = surface_cells(tri, face_part, n_parts, placement)
+    surface = surface_cells(tris, face_part, n_parts, placement)
     occupancy = surface.occupied.reshape(placement.shape)
     if fill:
         occupancy = ndimage.binary_fill_holes(occupancy)
