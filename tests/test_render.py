@@ -216,7 +216,7 @@ def test_numbers_never_overlap_on_a_busy_object():
             for b in boxes[i + 1 :]:
                 overlap = a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
                 assert not overlap, (a, b)
-        assert all(p.placement != "forced" for p in row)
+        assert all(p.placement != "omitted" for p in row)
         assert any(p.placement == "callout" for p in row)
     check_anchors(faces, views)
 

@@ -10,8 +10,8 @@ inside its own region at the largest font size that fits there (numbers
 inside their own regions can never collide, the regions being disjoint);
 numbers of regions too small for that become callouts, set in free space
 nearby (preferring the background) with a leader line to a dot on the
-anchor. Only when no free spot exists within reach is a number forced onto
-its anchor, overlapping; that is reported.
+anchor. When no free spot exists within reach, even at a smaller last-resort
+size, the number is left out rather than drawn over others; that is reported.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ __all__ = [
     "region_anchors",
 ]
 
-PlacementKind = Literal["inside", "callout", "forced"]
+PlacementKind = Literal["inside", "callout", "omitted"]
 
 TEXT_RGB = (20, 20, 20)
 STROKE_RGB = (255, 255, 255)
@@ -107,18 +107,19 @@ class Placement:
         text: the number as drawn.
         anchor: (x, y) pixel on the region that the number refers to.
         center: (x, y) centre of the text, pixels.
-        box: (x0, y0, x1, y1) pixel box the text covers, x1 and y1 exclusive.
-        font_size: font size in pixels.
+        box: (x0, y0, x1, y1) pixel box the text covers, x1 and y1 exclusive;
+            None when omitted.
+        font_size: font size in pixels; None when omitted.
         kind: ``"inside"`` (on its own region), ``"callout"`` (nearby, with a
-            leader line) or ``"forced"`` (on its anchor, overlapping others).
+            leader line) or ``"omitted"`` (no free spot within reach: not drawn).
     """
 
     region: int
     text: str
     anchor: tuple[int, int]
     center: tuple[float, float]
-    box: tuple[int, int, int, int]
-    font_size: int
+    box: tuple[int, int, int, int] | None
+    font_size: int | None
     kind: PlacementKind
 
 
@@ -143,10 +144,66 @@ def _stroke(size: int) -> int:
     return max(1, round(size / 9))
 
 
-@lru_cache(maxsize=4096)
+@dataclass(frozen=True)
+class _Glyph:
+    """One character pre-rendered at one size: outline and fill masks, metrics."""
+
+    fill: Image.Image
+    outline: Image.Image
+    left: int
+    top: int
+    advance: float
+
+
+_DIGITS = "0123456789-"
+
+
+@lru_cache(maxsize=64)
+def _glyphs(size: int) -> dict[str, _Glyph]:
+    """Digits pre-rendered once per size, so numbers are pasted, not typeset."""
+    font = _font(size)
+    stroke = _stroke(size)
+    out = {}
+    for ch in _DIGITS:
+        left, top, right, bottom = (
+            int(v) for v in font.getbbox(ch, anchor="ls", stroke_width=stroke)
+        )
+        masks = []
+        for width in (0, stroke):
+            mask = Image.new("L", (right - left, bottom - top), 0)
+            ImageDraw.Draw(mask).text(
+                (-left, -top),
+                ch,
+                font=font,
+                fill=255,
+                anchor="ls",
+                stroke_width=width,
+                stroke_fill=255,
+            )
+            masks.append(mask)
+        out[ch] = _Glyph(masks[0], masks[1], left, top, float(font.getlength(ch)))
+    return out
+
+
+def _pasteable(text: str) -> bool:
+    return all(ch in _DIGITS for ch in text)
+
+
+@lru_cache(maxsize=1 << 16)
 def _extent(text: str, size: int) -> tuple[float, float, float, float]:
-    """Ink box of ``text`` drawn at the origin with anchor "ls", stroke included."""
-    left, top, right, bottom = _font(size).getbbox(text, anchor="ls", stroke_width=_stroke(size))
+    """Ink box of ``text`` with its pen at the origin on the baseline, outline included."""
+    if not _pasteable(text):
+        box = _font(size).getbbox(text, anchor="ls", stroke_width=_stroke(size))
+        return float(box[0]), float(box[1]), float(box[2]), float(box[3])
+    glyphs = _glyphs(size)
+    pen, left, top = 0.0, float("inf"), float("inf")
+    right, bottom = float("-inf"), float("-inf")
+    for ch in text:
+        g = glyphs[ch]
+        x = round(pen) + g.left
+        left, right = min(left, x), max(right, x + g.outline.width)
+        top, bottom = min(top, g.top), max(bottom, g.top + g.outline.height)
+        pen += g.advance
     return float(left), float(top), float(right), float(bottom)
 
 
@@ -156,6 +213,84 @@ def _box_at(text: str, size: int, cx: float, cy: float, pad: int) -> tuple[int, 
     x0 = int(np.floor(cx - w / 2.0)) - pad
     y0 = int(np.floor(cy - h / 2.0)) - pad
     return x0, y0, x0 + int(np.ceil(w)) + 2 * pad, y0 + int(np.ceil(h)) + 2 * pad
+
+
+class _Occupancy:
+    """Pixels taken by numbers and anchor dots, with fast vectorized box queries.
+
+    Queries run on cells of `CELL` x `CELL` pixels (a cell is taken when any of
+    its pixels is), through a summed-area table rebuilt every few dozen
+    insertions, plus an exact test against the boxes added since. Being
+    conservative, a free answer is always truly free.
+    """
+
+    CELL = 4
+    REBUILD = 32
+
+    def __init__(self, shape: tuple[int, int]) -> None:
+        self.grid = np.zeros(shape, dtype=bool)
+        self.recent: list[tuple[int, int, int, int]] = []
+        self.rebuild()
+
+    def rebuild(self) -> None:
+        """Refresh the cell table from ``grid`` (after writing to ``grid`` directly)."""
+        c = self.CELL
+        h, w = self.grid.shape
+        hc, wc = -(-h // c), -(-w // c)
+        padded = np.zeros((hc * c, wc * c), dtype=bool)
+        padded[:h, :w] = self.grid
+        cells = padded.reshape(hc, c, wc, c).any(axis=(1, 3))
+        table = np.zeros((hc + 1, wc + 1), dtype=np.int32)
+        np.cumsum(np.cumsum(cells, axis=0, dtype=np.int32), axis=1, out=table[1:, 1:])
+        self.table = table
+        self.recent = []
+
+    def add(self, box: tuple[int, int, int, int]) -> None:
+        """Take the pixels of ``box`` (x0, y0, x1, y1; x1, y1 exclusive)."""
+        x0, y0, x1, y1 = box
+        self.grid[max(0, y0) : max(0, y1), max(0, x0) : max(0, x1)] = True
+        self.recent.append(box)
+        if len(self.recent) >= self.REBUILD:
+            self.rebuild()
+
+    def free(self, x0: np.ndarray, y0: np.ndarray, x1: np.ndarray, y1: np.ndarray) -> np.ndarray:
+        """True for each box (inside the image) that covers no taken pixel."""
+        c = self.CELL
+        cx0, cy0 = x0 // c, y0 // c
+        cx1, cy1 = -(-x1 // c), -(-y1 // c)
+        t = self.table
+        ok = (t[cy1, cx1] - t[cy0, cx1] - t[cy1, cx0] + t[cy0, cx0]) == 0
+        if self.recent and ok.any():
+            r = np.asarray(self.recent)
+            hit = (
+                (x0[:, None] < r[None, :, 2])
+                & (r[None, :, 0] < x1[:, None])
+                & (y0[:, None] < r[None, :, 3])
+                & (r[None, :, 1] < y1[:, None])
+            )
+            ok &= ~hit.any(axis=1)
+        return ok
+
+
+@lru_cache(maxsize=256)
+def _ring_offsets(bw: int, bh: int, reach: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Candidate callout box corners around an anchor: (dx0, dy0, cost by distance).
+
+    Rings of 16 directions, a row height apart, from just clear of the anchor
+    out to ``reach`` pixels; offsets are of the box's top-left corner from the
+    anchor pixel's centre.
+    """
+    step = max(4.0, 0.9 * bh)
+    first = 0.5 * np.hypot(bw, bh) + 3.0
+    radii = first + step * np.arange(max(1, int((reach - first) / step) + 1))
+    angles = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
+    rr = np.repeat(radii, len(angles))
+    aa = np.tile(angles, len(radii)) + (np.repeat(np.arange(len(radii)), len(angles)) % 2) * (
+        np.pi / 16
+    )
+    dx = np.floor(0.5 + rr * np.cos(aa) - bw / 2.0).astype(np.int64)
+    dy = np.floor(0.5 - rr * np.sin(aa) - bh / 2.0).astype(np.int64)
+    return dx, dy, rr / step
 
 
 def place_labels(
@@ -180,14 +315,15 @@ def place_labels(
         One `Placement` per visible region in ``texts``, in ``texts`` order.
     """
     h, w = region_buf.shape
-    reach = float(reach) if reach is not None else 0.2 * max(h, w)
+    reach = float(reach) if reach is not None else 0.15 * max(h, w)
     visible = [r for r in texts if anchors.area[r] > 0]
-    occupied = np.zeros((h, w), dtype=bool)
+    occupied = _Occupancy((h, w))
     # Keep every anchor free of other numbers.
     dot = max(2, sizes[-1] // 4)
     for r in visible:
-        ax, ay = anchors.anchor[r]
-        occupied[max(0, ay - dot) : ay + dot + 1, max(0, ax - dot) : ax + dot + 1] = True
+        ax, ay = (int(v) for v in anchors.anchor[r])
+        occupied.grid[max(0, ay - dot) : ay + dot + 1, max(0, ax - dot) : ax + dot + 1] = True
+    occupied.rebuild()
 
     placed: dict[int, Placement] = {}
     pending: list[int] = []
@@ -195,25 +331,40 @@ def place_labels(
         ax, ay = (int(v) for v in anchors.anchor[r])
         cx, cy = ax + 0.5, ay + 0.5
         for size in sizes:
+            left, top, right, bottom = _extent(texts[r], size)
+            # A box holds the disc of its half-side: too little clearance, no fit.
+            if anchors.clearance[r] < min(right - left, bottom - top) / 2.0 - 1.0:
+                continue
             x0, y0, x1, y1 = _box_at(texts[r], size, cx, cy, 1)
             if x0 < 0 or y0 < 0 or x1 > w or y1 > h:
                 continue
             if (region_buf[y0:y1, x0:x1] == r).all():
-                placed[r] = Placement(
-                    r, texts[r], (ax, ay), (cx, cy), (x0, y0, x1, y1), size, "inside"
-                )
-                occupied[y0:y1, x0:x1] = True
+                box = (x0, y0, x1, y1)
+                placed[r] = Placement(r, texts[r], (ax, ay), (cx, cy), box, size, "inside")
+                occupied.grid[y0:y1, x0:x1] = True
                 break
         else:
             pending.append(r)
+    occupied.rebuild()
 
     if pending:
-        background = np.pad((region_buf < 0).astype(np.int64), ((1, 0), (1, 0)))
+        background = np.pad((region_buf < 0).astype(np.int32), ((1, 0), (1, 0)))
         integral = background.cumsum(axis=0).cumsum(axis=1)
+        last_resort = max(7, round(sizes[-1] * 0.75))
+        fallback = [sizes[-1]] + ([last_resort] if last_resort < sizes[-1] else [])
         # Smaller regions first: they have the fewest good spots nearby.
         pending.sort(key=lambda r: (int(anchors.area[r]), r))
         for r in pending:
-            placed[r] = _callout(r, texts[r], anchors, sizes[-1], occupied, integral, reach)
+            for size in fallback:
+                spot = _callout(r, texts[r], anchors, size, occupied, integral, reach)
+                if spot is not None:
+                    placed[r] = spot
+                    break
+            else:
+                ax, ay = (int(v) for v in anchors.anchor[r])
+                placed[r] = Placement(
+                    r, texts[r], (ax, ay), (ax + 0.5, ay + 0.5), None, None, "omitted"
+                )
     return [placed[r] for r in visible]
 
 
@@ -222,74 +373,81 @@ def _callout(
     text: str,
     anchors: Anchors,
     size: int,
-    occupied: np.ndarray,
+    occupied: _Occupancy,
     integral: np.ndarray,
     reach: float,
-) -> Placement:
-    h, w = occupied.shape
+) -> Placement | None:
+    h, w = occupied.grid.shape
     ax, ay = (int(v) for v in anchors.anchor[r])
     left, top, right, bottom = _extent(text, size)
     bw, bh = int(np.ceil(right - left)) + 2, int(np.ceil(bottom - top)) + 2
-    step = max(4.0, 0.9 * bh)
-    first = 0.5 * np.hypot(bw, bh) + 3.0
-    radii = first + step * np.arange(max(1, int((reach - first) / step) + 1))
-    angles = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
-    rr = np.repeat(radii, len(angles))
-    aa = np.tile(angles, len(radii)) + (np.repeat(np.arange(len(radii)), len(angles)) % 2) * (
-        np.pi / 16
-    )
-    cx = ax + 0.5 + rr * np.cos(aa)
-    cy = ay + 0.5 - rr * np.sin(aa)
-    x0 = np.floor(cx - bw / 2.0).astype(np.int64)
-    y0 = np.floor(cy - bh / 2.0).astype(np.int64)
+    dx, dy, rr = _ring_offsets(bw, bh, int(reach))
+    x0, y0 = ax + dx, ay + dy
     x1, y1 = x0 + bw, y0 + bh
-    ok = (x0 >= 0) & (y0 >= 0) & (x1 <= w) & (y1 <= h)
-    x0c, y0c = np.clip(x0, 0, w), np.clip(y0, 0, h)
-    x1c, y1c = np.clip(x1, 0, w), np.clip(y1, 0, h)
-    bg = (
-        integral[y1c, x1c] - integral[y0c, x1c] - integral[y1c, x0c] + integral[y0c, x0c]
-    ) / float(bw * bh)
-    cost = rr / step + 3.0 * (1.0 - bg)
-    for i in np.flatnonzero(ok)[np.argsort(cost[ok], kind="stable")]:
-        if not occupied[y0[i] : y1[i], x0[i] : x1[i]].any():
-            box = (int(x0[i]), int(y0[i]), int(x1[i]), int(y1[i]))
-            occupied[box[1] : box[3], box[0] : box[2]] = True
-            centre = ((box[0] + box[2]) / 2.0, (box[1] + box[3]) / 2.0)
-            return Placement(r, text, (ax, ay), centre, box, size, "callout")
-    centre = (ax + 0.5, ay + 0.5)
-    box = _box_at(text, size, centre[0], centre[1], 1)
-    return Placement(r, text, (ax, ay), centre, box, size, "forced")
+    inside = (x0 >= 0) & (y0 >= 0) & (x1 <= w) & (y1 <= h)
+    x0, y0, x1, y1, rr = x0[inside], y0[inside], x1[inside], y1[inside], rr[inside]
+    if len(x0) == 0:
+        return None
+    ok = occupied.free(x0, y0, x1, y1)
+    if not ok.any():
+        return None
+    x0, y0, x1, y1, rr = x0[ok], y0[ok], x1[ok], y1[ok], rr[ok]
+    bg = (integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]) / float(
+        bw * bh
+    )
+    i = int(np.argmin(rr + 3.0 * (1.0 - bg)))
+    box = (int(x0[i]), int(y0[i]), int(x1[i]), int(y1[i]))
+    occupied.add(box)
+    centre = ((box[0] + box[2]) / 2.0, (box[1] + box[3]) / 2.0)
+    return Placement(r, text, (ax, ay), centre, box, size, "callout")
 
 
 def draw_placements(image: Image.Image, placements: list[Placement]) -> None:
     """Draw leader lines, anchor dots and numbers (black, white outline) in place."""
     draw = ImageDraw.Draw(image)
     for p in placements:
-        if p.kind != "callout":
+        if p.kind != "callout" or p.box is None:
             continue
         ax, ay = p.anchor[0] + 0.5, p.anchor[1] + 0.5
         x0, y0, x1, y1 = p.box
         tx = min(max(ax, x0), x1 - 1)
         ty = min(max(ay, y0), y1 - 1)
-        lw = max(1, p.font_size // 10)
+        lw = max(1, (p.font_size or 10) // 10)
         draw.line([(ax, ay), (tx, ty)], fill=STROKE_RGB, width=lw + 2)
         draw.line([(ax, ay), (tx, ty)], fill=LEADER_RGB, width=lw)
     for p in placements:
         if p.kind != "callout":
             continue
         ax, ay = p.anchor[0] + 0.5, p.anchor[1] + 0.5
-        rad = max(2.0, p.font_size / 6.0)
+        rad = max(2.0, (p.font_size or 12) / 6.0)
         draw.ellipse([ax - rad, ay - rad, ax + rad, ay + rad], fill=LEADER_RGB, outline=STROKE_RGB)
-    for p in placements:
-        left, top, right, bottom = _extent(p.text, p.font_size)
-        x = p.center[0] - (left + right) / 2.0
-        y = p.center[1] - (top + bottom) / 2.0
-        draw.text(
-            (x, y),
-            p.text,
-            font=_font(p.font_size),
-            fill=TEXT_RGB,
-            anchor="ls",
-            stroke_width=_stroke(p.font_size),
-            stroke_fill=STROKE_RGB,
-        )
+    texts = [p for p in placements if p.font_size is not None]
+    for layer in ("outline", "fill"):
+        for p in texts:
+            size = int(p.font_size or 0)
+            left, top, right, bottom = _extent(p.text, size)
+            x = p.center[0] - (left + right) / 2.0
+            y = p.center[1] - (top + bottom) / 2.0
+            if not _pasteable(p.text):
+                if layer == "fill":
+                    draw.text(
+                        (x, y),
+                        p.text,
+                        font=_font(size),
+                        fill=TEXT_RGB,
+                        anchor="ls",
+                        stroke_width=_stroke(size),
+                        stroke_fill=STROKE_RGB,
+                    )
+                continue
+            glyphs = _glyphs(size)
+            pen = 0.0
+            ox, oy = round(x), round(y)
+            for ch in p.text:
+                g = glyphs[ch]
+                at = (ox + round(pen) + g.left, oy + g.top)
+                if layer == "outline":
+                    image.paste(STROKE_RGB, at, g.outline)
+                else:
+                    image.paste(TEXT_RGB, at, g.fill)
+                pen += g.advance

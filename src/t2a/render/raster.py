@@ -21,6 +21,9 @@ __all__ = ["Buffers", "rasterize"]
 #: Fragments handled per batch; bounds the temporary memory (about 100 bytes each).
 CHUNK = 1 << 20
 
+#: Polygons whose pixel box is larger than this are drawn by exact row spans.
+SPAN_AREA = 1024
+
 #: Tolerance of the edge test, pixels: edge pixels belong to both neighbours, so
 #: adjacent polygons leave no cracks.
 EDGE_EPS = 1e-6
@@ -150,60 +153,105 @@ def rasterize(
         return Buffers(ids, zbuf)
 
     xy, depth = xy[keep], depth[keep]
-    pa, pb, pc = pa[keep], pb[keep], pc[keep]
-    x0, y0, bw = x0[keep], y0[keep], bw[keep]
     A, B, C = _edges(xy)
-
     zmin, zmax = float(depth.min()), float(depth.max())
-    span = zmax - zmin if zmax > zmin else 1.0
     id_bits = max(1, int(n + 1).bit_length())
     levels = float((1 << (62 - id_bits)) - 1)
-    keys = np.zeros(height * width, dtype=np.int64)
-
-    # Polygons with similar boxes share one broadcast grid of pixel offsets.
-    cw, ch = _size_class(bw), _size_class(bh[keep])
-    order = np.lexsort((cw, ch))
-    group_starts = np.flatnonzero(
-        np.r_[True, (cw[order][1:] != cw[order][:-1]) | (ch[order][1:] != ch[order][:-1])]
+    polys = _Polys(
+        A=A,
+        B=B,
+        C=C,
+        pa=pa[keep],
+        pb=pb[keep],
+        pc=pc[keep],
+        x0=x0[keep],
+        y0=y0[keep],
+        x1=x1[keep],
+        y1=y1[keep],
+        tag=(keep + 1).astype(np.int64),
+        zmin=zmin,
+        scale=levels / (zmax - zmin if zmax > zmin else 1.0),
+        levels=levels,
+        id_bits=id_bits,
+        width=width,
+        height=height,
     )
-    for g, first in enumerate(group_starts):
-        last = group_starts[g + 1] if g + 1 < len(group_starts) else len(order)
-        gw, gh = int(cw[order[first]]), int(ch[order[first]])
-        step = max(1, chunk // (gw * gh))
-        for s0 in range(first, last, step):
-            members = order[s0 : min(last, s0 + step)]
-            _draw_group(
-                members,
-                gw,
-                gh,
-                x0,
-                y0,
-                A,
-                B,
-                C,
-                pa,
-                pb,
-                pc,
-                keep,
-                keys,
-                width,
-                height,
-                zmin,
-                span,
-                levels,
-                id_bits,
-            )
+    keys = np.zeros(height * width, dtype=np.int64)
+    bw, bh = bw[keep], bh[keep]
+
+    # Big polygons: exact row spans. Small ones: a broadcast grid over their box,
+    # polygons with similar boxes sharing one grid shape.
+    big = np.flatnonzero(bw * bh > SPAN_AREA)
+    if len(big):
+        ends = np.cumsum(bw[big] * bh[big])
+        first = 0
+        while first < len(big):
+            base = ends[first - 1] if first else 0
+            last = max(first + 1, int(np.searchsorted(ends, base + chunk, side="right")))
+            _draw_spans(polys, big[first:last], keys)
+            first = last
+    small = np.flatnonzero(bw * bh <= SPAN_AREA)
+    if len(small):
+        cw, ch = _size_class(bw[small]), _size_class(bh[small])
+        order = np.lexsort((cw, ch))
+        cw, ch, members_all = cw[order], ch[order], small[order]
+        starts = np.flatnonzero(np.r_[True, (cw[1:] != cw[:-1]) | (ch[1:] != ch[:-1])])
+        stops = np.r_[starts[1:], len(order)]
+        for first, last in zip(starts.tolist(), stops.tolist()):
+            gw, gh = int(cw[first]), int(ch[first])
+            step = max(1, chunk // (gw * gh))
+            for s0 in range(first, last, step):
+                _draw_grid(polys, members_all[s0 : min(last, s0 + step)], gw, gh, keys)
 
     hit = keys > 0
     poly = (keys & ((1 << id_bits) - 1)) - 1
     flat_ids = ids.reshape(-1)
     flat_ids[hit] = poly[hit]
     where = np.flatnonzero(hit)
-    p = poly[hit]
-    k = np.searchsorted(keep, p)
+    k = np.searchsorted(keep, poly[hit])
     row, col = np.divmod(where, width)
-    zbuf.reshape(-1)[where] = pa[k] * (col + 0.5) + pb[k] * (row + 0.5) + pc[k]
+    zbuf.reshape(-1)[where] = polys.pa[k] * (col + 0.5) + polys.pb[k] * (row + 0.5) + polys.pc[k]
     return Buffers(ids, zbuf)
+
+
+@dataclass(frozen=True)
+class _Polys:
+    """Per-polygon rasterization data (index = position among kept polygons)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    pa: np.ndarray
+    pb: np.ndarray
+    pc: np.ndarray
+    x0: np.ndarray
+    y0: np.ndarray
+    x1: np.ndarray
+    y1: np.ndarray
+    tag: np.ndarray
+    zmin: float
+    scale: float
+    levels: float
+    id_bits: int
+    width: int
+    height: int
+
+    def merge(
+        self,
+        keys: np.ndarray,
+        members: np.ndarray,
+        px: np.ndarray,
+        py: np.ndarray,
+        cx: np.ndarray,
+        cy: np.ndarray,
+    ) -> None:
+        """Fold fragments (pixel ``px, py`` of polygon ``members``) into ``keys``."""
+        z = self.pa[members] * cx + self.pb[members] * cy + self.pc[members]
+        z -= self.zmin
+        z *= self.scale
+        np.clip(z, 0.0, self.levels, out=z)
+        key = (z.astype(np.int64) << self.id_bits) | self.tag[members]
+        np.maximum.at(keys, py * self.width + px, key)
 
 
 def _size_class(n: np.ndarray) -> np.ndarray:
@@ -217,44 +265,50 @@ def _size_class(n: np.ndarray) -> np.ndarray:
     return out
 
 
-def _draw_group(
-    members: np.ndarray,
-    gw: int,
-    gh: int,
-    x0: np.ndarray,
-    y0: np.ndarray,
-    A: np.ndarray,
-    B: np.ndarray,
-    C: np.ndarray,
-    pa: np.ndarray,
-    pb: np.ndarray,
-    pc: np.ndarray,
-    keep: np.ndarray,
-    keys: np.ndarray,
-    width: int,
-    height: int,
-    zmin: float,
-    span: float,
-    levels: float,
-    id_bits: int,
-) -> None:
-    """Test a (m, gh, gw) grid of pixel centres against m polygons; merge into ``keys``."""
-    px = x0[members][:, None, None] + np.arange(gw)[None, None, :]
-    py = y0[members][:, None, None] + np.arange(gh)[None, :, None]
+def _draw_grid(polys: _Polys, members: np.ndarray, gw: int, gh: int, keys: np.ndarray) -> None:
+    """Test a (m, gh, gw) grid of pixel centres against m polygons' edges."""
+    px = polys.x0[members][:, None, None] + np.arange(gw)[None, None, :]
+    py = polys.y0[members][:, None, None] + np.arange(gh)[None, :, None]
     cx = px + 0.5
     cy = py + 0.5
-    inside = (px < width) & (py < height)
-    for e in range(A.shape[0]):
-        a = A[e, members][:, None, None]
-        b = B[e, members][:, None, None]
-        c = C[e, members][:, None, None]
-        inside = inside & (a * cx + b * cy + c >= -EDGE_EPS)
-    z = pa[members][:, None, None] * cx + pb[members][:, None, None] * cy
-    z += pc[members][:, None, None]
-    z -= zmin
-    z *= levels / span
-    np.clip(z, 0.0, levels, out=z)
-    key = z.astype(np.int64) << id_bits
-    key |= (keep[members] + 1)[:, None, None]
-    pix = py * width + px
-    np.maximum.at(keys, pix[inside], key[inside])
+    inside = (px <= polys.x1[members][:, None, None]) & (py <= polys.y1[members][:, None, None])
+    for e in range(polys.A.shape[0]):
+        a = polys.A[e, members][:, None, None]
+        b = polys.B[e, members][:, None, None]
+        c = polys.C[e, members][:, None, None]
+        inside &= a * cx + b * cy + c >= -EDGE_EPS
+    g, r, q = np.nonzero(inside)
+    fx, fy = px[g, 0, q], py[g, r, 0]
+    polys.merge(keys, members[g], fx, fy, fx + 0.5, fy + 0.5)
+
+
+def _draw_spans(polys: _Polys, members: np.ndarray, keys: np.ndarray) -> None:
+    """Rasterize polygons row by row: each row's covered span from the edge equations."""
+    rows = polys.y1[members] - polys.y0[members] + 1
+    poly = np.repeat(members, rows)
+    py = polys.y0[poly] + (np.arange(int(rows.sum())) - np.repeat(np.cumsum(rows) - rows, rows))
+    cy = py + 0.5
+    lo = np.full(len(poly), -np.inf)
+    hi = np.full(len(poly), np.inf)
+    alive = np.ones(len(poly), dtype=bool)
+    for e in range(polys.A.shape[0]):
+        a, b, c = polys.A[e, poly], polys.B[e, poly], polys.C[e, poly]
+        rest = -EDGE_EPS - b * cy - c  # need a * x >= rest
+        flat = np.abs(a) < 1e-12
+        alive &= ~flat | (rest <= 0)
+        safe = np.where(flat, 1.0, a)
+        bound = rest / safe
+        lo = np.where(~flat & (a > 0), np.maximum(lo, bound), lo)
+        hi = np.where(~flat & (a < 0), np.minimum(hi, bound), hi)
+    # Pixel x is covered when lo <= x + 0.5 <= hi.
+    start = np.maximum(np.ceil(np.maximum(lo, -1.0) - 0.5), polys.x0[poly])
+    stop = np.minimum(np.floor(np.minimum(hi, polys.width + 1.0) - 0.5), polys.x1[poly])
+    length = np.where(alive, np.maximum(stop - start + 1, 0), 0).astype(np.int64)
+    keep = length > 0
+    poly, py, start, length = poly[keep], py[keep], start[keep].astype(np.int64), length[keep]
+    frag_row = np.repeat(np.arange(len(poly)), length)
+    px = start[frag_row] + (
+        np.arange(int(length.sum())) - np.repeat(np.cumsum(length) - length, length)
+    )
+    fy = py[frag_row]
+    polys.merge(keys, poly[frag_row], px, fy, px + 0.5, fy + 0.5)

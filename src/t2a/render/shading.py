@@ -134,8 +134,11 @@ def downsample(img: np.ndarray, factor: int) -> np.ndarray:
     if factor == 1:
         return img
     h, w = img.shape[0] // factor, img.shape[1] // factor
-    blocks = img[: h * factor, : w * factor].reshape(h, factor, w, factor, -1)
-    return blocks.sum(axis=(1, 3), dtype=np.float64) / float(factor * factor)
+    acc = np.zeros((h, w, img.shape[2]), dtype=np.float64)
+    for oy in range(factor):
+        for ox in range(factor):
+            acc += img[oy : h * factor : factor, ox : w * factor : factor]
+    return acc / float(factor * factor)
 
 
 def to_image(img: np.ndarray) -> Image.Image:

@@ -31,8 +31,9 @@ class LabelPlacement(T2AModel):
             exclusive), or None when not drawn.
         font_size: font size of the number, pixels.
         placement: ``"inside"`` (drawn on its own region), ``"callout"`` (beside
-            it with a leader line to the anchor) or ``"forced"`` (no free spot:
-            drawn on the anchor over other numbers).
+            it with a leader line to the anchor), ``"omitted"`` (visible, but no
+            free spot for its number within reach: not drawn; use a bigger
+            image), or None when not visible.
     """
 
     label: int
@@ -41,7 +42,7 @@ class LabelPlacement(T2AModel):
     anchor: tuple[int, int] | None = None
     text_box: tuple[int, int, int, int] | None = None
     font_size: int | None = None
-    placement: Literal["inside", "callout", "forced"] | None = None
+    placement: Literal["inside", "callout", "omitted"] | None = None
 
 
 class LabelViews(T2AModel):
