@@ -96,7 +96,7 @@ class Tiny:
 
     def render(self, view: str) -> np.ndarray:
         view_m, proj = self.matrices(view)
-        _, _, rgb, _, seg = pb.getCameraImage(
+        _, _, _rgb, _, seg = pb.getCameraImage(
             self.size,
             self.size,
             viewMatrix=view_m,
