@@ -78,6 +78,14 @@ class FakeServer:
             if self.mode == "refuse":
                 return h._json(402, {"message": "Insufficient credits"})
             return h._json(202, {"result": "task-42"})
+        # --- Tripo's endpoints ---
+        if h.path == "/v2/openapi/task":
+            if h.headers.get("Authorization") != f"Bearer {KEY}":
+                return h._json(401, {"code": 1002, "message": "Authentication failed",
+                                     "suggestion": "check the key"})  # fmt: skip
+            if self.mode == "refuse":
+                return h._json(403, {"code": 2010, "message": "Not enough credit"})
+            return h._json(200, {"code": 0, "data": {"task_id": "t-7"}})
         # --- the generic http generator's endpoint ---
         if h.path == "/generate":
             if self.mode == "ok":
@@ -102,6 +110,17 @@ class FakeServer:
             glb = "/files/broken.glb" if self.mode == "notmesh" else "/files/model.glb"
             return h._json(200, {"id": "task-42", "status": "SUCCEEDED", "progress": 100,
                                  "model_urls": {"glb": self.url + glb}})  # fmt: skip
+        if h.path == "/v2/openapi/task/t-7":
+            polls = sum(1 for r in self.requests if r["path"] == h.path)
+            if self.mode == "fail":
+                data = {"task_id": "t-7", "status": "failed", "progress": 0}
+            elif self.mode == "slow" or polls <= self.polls_before_done:
+                data = {"task_id": "t-7", "status": "running", "progress": 20 * polls}
+            else:
+                glb = "/files/broken.glb" if self.mode == "notmesh" else "/files/model.glb"
+                data = {"task_id": "t-7", "status": "success", "progress": 100,
+                        "output": {"pbr_model": self.url + glb}}  # fmt: skip
+            return h._json(200, {"code": 0, "data": data})
         if h.path == "/files/model.glb":
             return h._send(200, GLB, "model/gltf-binary")
         if h.path == "/files/broken.glb":
@@ -183,6 +202,38 @@ def test_meshy_unreachable_server(meshy):
         t2a.generate("a chair", generator="meshy", **meshy)
 
 
+@pytest.fixture
+def tripo(server: FakeServer, monkeypatch: pytest.MonkeyPatch) -> dict[str, Any]:
+    monkeypatch.setenv("TRIPO_API_KEY", KEY)
+    return {"base_url": server.url, "poll_interval": 0.01, "timeout": 5.0}
+
+
+def test_tripo_creates_polls_and_downloads(server, tripo):
+    mesh = t2a.generate("a wooden chair", generator="tripo", seed=5, **tripo)
+    assert len(mesh.faces) == 12 and mesh.up == "+y" and mesh.source == "tripo:t-7"
+    create = server.requests[0]
+    assert create["body"]["type"] == "text_to_model" and create["body"]["model_seed"] == 5
+    polls = [r for r in server.requests if r["path"].endswith("t-7")]
+    assert len(polls) == server.polls_before_done + 1
+
+
+def test_tripo_errors(server, tripo, monkeypatch):
+    server.mode = "refuse"
+    with pytest.raises(t2a.GeneratorError, match=r"HTTP 403.*Not enough credit") as info:
+        t2a.generate("a chair", generator="tripo", **tripo)
+    assert KEY not in str(info.value)
+    for mode, pattern in [("fail", "t-7 failed"), ("notmesh", "not a GLB file")]:
+        server.mode = mode
+        with pytest.raises(t2a.GeneratorError, match=pattern):
+            t2a.generate("a chair", generator="tripo", **tripo)
+    server.mode = "slow"
+    with pytest.raises(t2a.GeneratorError, match=r"not done after 0\.1 s"):
+        t2a.generate("a chair", generator="tripo", **{**tripo, "timeout": 0.1})
+    monkeypatch.delenv("TRIPO_API_KEY")
+    with pytest.raises(t2a.GeneratorError, match="TRIPO_API_KEY"):
+        t2a.generate("a chair", generator="tripo", **tripo)
+
+
 def test_http_generator_receives_a_glb(server):
     mesh = t2a.generate("a lamp", generator="http", seed=3, url=server.url + "/generate",
                         prompt_field="text", extra={"octree_resolution": 128})  # fmt: skip
@@ -246,5 +297,6 @@ def test_empty_prompt(generator):
 
 def test_plugins_lists_the_four_generators(fresh_plugins):
     names = {info.name: info for info in t2a.plugins.list_backends("generator")}
-    assert {"parametric", "file", "meshy", "http"} <= set(names)
-    assert all(names[n].origin == "built-in" for n in ("parametric", "file", "meshy", "http"))
+    builtin = ("parametric", "file", "meshy", "tripo", "http")
+    assert set(builtin) <= set(names)
+    assert all(names[n].origin == "built-in" for n in builtin)
