@@ -185,3 +185,12 @@ def test_revolved_walls_are_closed_solids(radii, wall, sections):
     tm = trimesh.Trimesh(mesh.vertices, mesh.faces, process=False)
     for body in tm.split(only_watertight=False):
         assert body.is_watertight and body.volume > 0
+
+
+@pytest.mark.parametrize("prompt", ["a square stool with rungs", "a round bar stool"])
+def test_stool_rails_join_neighbouring_legs(prompt):
+    mesh = build_mesh(prompt)
+    rail = mesh.part_names.index("stretcher")
+    points = mesh.vertices[np.unique(mesh.faces[mesh.face_part == rail])]
+    # rails run around the legs, never across the middle of the stool
+    assert np.linalg.norm(points[:, :2], axis=1).min() > 0.25 * mesh.extents[0] / 2

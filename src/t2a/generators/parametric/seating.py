@@ -145,6 +145,7 @@ def stool(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         b.cylinder("seat", w / 2, under, seat_top)
         tops = circle_points(w / 2 * 0.72, n_legs, np.pi / 4 if n_legs == 4 else -np.pi / 2)
         splay = uniform(rng, 1.15, 1.35) * (1.0 if h > 0.35 else 0.9)
+    tops = tops[np.argsort(np.arctan2(tops[:, 1], tops[:, 0]))]  # around the seat, for the rails
     bottoms = tops * splay
     for (tx, ty), (bx, by) in zip(tops, bottoms):
         # lift the foot so the tilted end disc just touches the floor
