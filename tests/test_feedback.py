@@ -190,3 +190,41 @@ def test_history_refuses_out_of_order_revisions():
         t2a.History.from_dict({"revisions": [a.model_dump(mode="json")] * 2})
     with pytest.raises(t2a.AssignmentError, match="empty"):
         _ = t2a.History().current
+
+
+_CHAIR = build(OBJECTS["chair"]())
+_VOCABULARY = (
+    "no not only also the seat back backrest legs panels remove add top bottom two all "
+    "except but label 3 please , . shade tiers everything else none lowest"
+)
+_WORDS = st.sampled_from(_VOCABULARY.split())
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.one_of(st.text(max_size=60), st.lists(_WORDS, max_size=10).map(" ".join)))
+def test_any_text_revises_validly_or_raises_an_assignment_error(text):
+    grid, faces = _CHAIR
+    a = t2a.assign("a chair", faces, grid=grid)
+    try:
+        b = t2a.feedback(a, text, faces, grid=grid)
+    except t2a.AssignmentError:
+        return
+    assert set(b.labels) <= set(faces.labels) and b.revision == 1
+
+
+@pytest.mark.parametrize(
+    ("name", "prompt", "text", "parts"),
+    [
+        ("trash can", "a waste bin", "put the bottom in as well", {"wall", "bottom"}),
+        ("trash can", "a waste bin", "only its floor", {"bottom"}),
+        ("bowl", "a wide bowl", "Panels only for the bottom", {"bottom"}),
+        ("bowl", "a wide bowl", "forget the walls", {"bottom"}),
+        ("table", "a dining table", "the legs could use panels too", {"tabletop", "leg", "apron"}),
+        ("table", "a dining table", "just the table top", {"tabletop"}),
+        ("coffee table", "a coffee table", "add the pedestal", {"tabletop", "leg", "base"}),
+    ],
+)
+def test_paraphrases_on_other_objects(name, prompt, text, parts):
+    grid, faces, a = _design(name, prompt)
+    b = _revise(a, text, faces, grid)
+    assert parts_of(faces, b.labels) == parts

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
+from scipy.spatial import cKDTree
 
 from t2a.errors import AssignmentError
 from t2a.models import LabeledFaces, VoxelGrid
@@ -147,17 +148,38 @@ def _before_after(occ: np.ndarray, axis: int) -> tuple[np.ndarray, np.ndarray]:
     return before, after
 
 
-def _square_width(cells: np.ndarray) -> int:
-    """Side (in cells) of the largest square inside a set of 2-D cells."""
-    lo = cells.min(axis=0)
-    size = cells.max(axis=0) - lo + 1
-    mask = np.zeros((2 * size[0] + 2, 2 * size[1] + 2), dtype=bool)
-    rel = cells - lo
+def _square_widths(idx: np.ndarray, d: int, shape: tuple[int, ...]) -> np.ndarray:
+    """Per face pointing in direction ``d``: side (in cubes) of the largest square of
+    same-plane faces around it that contains it at its most central, by a chessboard
+    distance transform of the faces' plane masks at twice the resolution."""
+    ax = d // 2
+    ip = [a for a in range(3) if a != ax]
+    lo = idx.min(axis=0)
+    rel = idx - lo
+    size = rel.max(axis=0) + 1
+    up_shape = [int(v) for v in size]
+    for a in ip:
+        up_shape[a] = 2 * int(size[a]) + 2
+    mask = np.zeros(up_shape, dtype=bool)
     for dx in range(2):
         for dy in range(2):
-            mask[2 * rel[:, 0] + 1 + dx, 2 * rel[:, 1] + 1 + dy] = True
-    dist = ndimage.distance_transform_cdt(mask, metric="chessboard")
-    return int(dist.max())
+            pos = rel.copy()
+            pos[:, ip[0]] = 2 * rel[:, ip[0]] + 1 + dx
+            pos[:, ip[1]] = 2 * rel[:, ip[1]] + 1 + dy
+            mask[pos[:, 0], pos[:, 1], pos[:, 2]] = True
+    struct = np.zeros((3, 3, 3), dtype=bool)
+    sl: list[slice | int] = [slice(None)] * 3
+    sl[ax] = 1
+    struct[tuple(sl)] = True
+    dist = ndimage.distance_transform_cdt(mask, metric=struct)
+    best = np.zeros(len(idx), dtype=np.int64)
+    for dx in range(2):
+        for dy in range(2):
+            pos = rel.copy()
+            pos[:, ip[0]] = 2 * rel[:, ip[0]] + 1 + dx
+            pos[:, ip[1]] = 2 * rel[:, ip[1]] + 1 + dy
+            best = np.maximum(best, dist[pos[:, 0], pos[:, 1], pos[:, 2]])
+    return best
 
 
 def describe(faces: LabeledFaces, grid: VoxelGrid | None = None) -> Descriptors:
@@ -203,51 +225,55 @@ def describe(faces: LabeledFaces, grid: VoxelGrid | None = None) -> Descriptors:
     layer_z = origin[2] + pitch * np.arange(nz) - bottom
 
     before = [_before_after(occ, a) for a in range(3)]
-    z_min = np.empty(n)
-    z_max = np.empty(n)
-    radial = np.empty(n)
-    outward = np.zeros(n)
-    width = np.empty(n, dtype=int)
-    enclosed = np.zeros(n)
-    exposed = np.empty(n)
-    layers = np.empty((n, 2), dtype=int)
-    for i, r in enumerate(regions):
-        idx = np.asarray(r.faces, dtype=int)
-        d = int(direction[i])
-        normal = NORMALS[d]
-        centre = origin + pitch * idx + 0.5 * pitch * normal
-        if d >= UP:
-            z_min[i] = z_max[i] = float(centre[0, 2]) - bottom
-        else:
-            z_min[i] = float(centre[:, 2].min()) - 0.5 * pitch - bottom
-            z_max[i] = float(centre[:, 2].max()) + 0.5 * pitch - bottom
-        offset = centre[:, :2] - axis_xy
-        dist = np.linalg.norm(offset, axis=1)
-        radial[i] = float(dist.mean())
-        if d < UP:
-            away = offset / np.maximum(dist, 1e-9)[:, None]
-            cos = np.where(dist > 1e-9, away @ normal[:2], 0.0)
-            outward[i] = float(cos.mean())
-        ax = d // 2
-        in_plane = [a for a in range(3) if a != ax]
-        width[i] = _square_width(idx[:, in_plane])
-        b, a = before[ax]
-        blocked = (a if d % 2 == 0 else b)[idx[:, 0], idx[:, 1], idx[:, 2]]
-        exposed[i] = 1.0 - float(blocked.mean())
-        if d == UP:
-            above = idx + np.array([0, 0, 1])
-            inside = above[:, 2] < nz
-            walled = np.zeros(len(idx), dtype=bool)
-            if inside.any():
-                ii, jj, kk = above[inside].T
-                walled[inside] = (
-                    before[0][0][ii, jj, kk]
-                    & before[0][1][ii, jj, kk]
-                    & before[1][0][ii, jj, kk]
-                    & before[1][1][ii, jj, kk]
-                )
-            enclosed[i] = float(walled.mean())
-        layers[i] = (idx[:, 2].min(), idx[:, 2].max())
+    sizes = np.array([len(r.faces) for r in regions])
+    idx = np.concatenate([np.asarray(r.faces, dtype=np.int64) for r in regions])
+    rid = np.repeat(np.arange(n), sizes)
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    fdir = direction[rid]
+    normal = NORMALS[fdir]
+    centre = origin + pitch * idx + 0.5 * pitch * normal
+    side = fdir < UP
+
+    def mean(x: np.ndarray) -> np.ndarray:
+        return np.add.reduceat(x.astype(float), starts) / sizes
+
+    zc = centre[:, 2] - bottom
+    z_min = np.minimum.reduceat(np.where(side, zc - 0.5 * pitch, zc), starts)
+    z_max = np.maximum.reduceat(np.where(side, zc + 0.5 * pitch, zc), starts)
+    offset = centre[:, :2] - axis_xy
+    dist = np.linalg.norm(offset, axis=1)
+    radial = mean(dist)
+    away = offset / np.maximum(dist, 1e-9)[:, None]
+    cos = np.where(side & (dist > 1e-9), np.einsum("ij,ij->i", away, normal[:, :2]), 0.0)
+    outward = mean(cos)
+    blocked = np.zeros(len(idx), dtype=bool)
+    width_f = np.zeros(len(idx), dtype=np.int64)
+    for dd in range(6):
+        sel = fdir == dd
+        if not sel.any():
+            continue
+        b, a = before[dd // 2]
+        ahead = a if dd % 2 == 0 else b
+        f = idx[sel]
+        blocked[sel] = ahead[f[:, 0], f[:, 1], f[:, 2]]
+        width_f[sel] = _square_widths(f, dd, occ.shape)
+    exposed = 1.0 - mean(blocked)
+    width = np.maximum.reduceat(width_f, starts)
+    walled = np.zeros(len(idx), dtype=bool)
+    up = np.flatnonzero(fdir == UP)
+    above = idx[up] + np.array([0, 0, 1])
+    inside = above[:, 2] < nz
+    ii, jj, kk = above[inside].T
+    walled[up[inside]] = (
+        before[0][0][ii, jj, kk]
+        & before[0][1][ii, jj, kk]
+        & before[1][0][ii, jj, kk]
+        & before[1][1][ii, jj, kk]
+    )
+    enclosed = mean(walled)
+    layers = np.stack(
+        [np.minimum.reduceat(idx[:, 2], starts), np.maximum.reduceat(idx[:, 2], starts)], axis=1
+    )
 
     mirror_x = _mirrors(direction, centroid, area, axis_xy, 0, pitch)
     mirror_y = _mirrors(direction, centroid, area, axis_xy, 1, pitch)
@@ -290,9 +316,16 @@ def _mirrors(
     flipped[along] = direction[along] ^ 1
     mirrored = centroid.copy()
     mirrored[:, axis] = 2 * axis_xy[axis] - centroid[:, axis]
-    dist = np.linalg.norm(mirrored[:, None, :] - centroid[None, :, :], axis=2)
-    same_kind = flipped[:, None] == direction[None, :]
-    similar = np.abs(area[:, None] - area[None, :]) <= 0.25 * np.maximum(area[:, None], 1e-12)
-    match = same_kind & similar & (dist <= 0.75 * pitch)
-    best = np.where(match, dist, np.inf).argmin(axis=1)
-    return np.where(match.any(axis=1), best, -1)
+    k = min(8, len(centroid))
+    dist, near = cKDTree(centroid).query(mirrored, k=k, distance_upper_bound=0.75 * pitch)
+    dist, near = dist.reshape(len(centroid), k), near.reshape(len(centroid), k)
+    found = near < len(centroid)
+    cand = np.where(found, near, 0)
+    ok = (
+        found
+        & (direction[cand] == flipped[:, None])
+        & (np.abs(area[cand] - area[:, None]) <= 0.25 * np.maximum(area[cand], area[:, None]))
+    )
+    first = np.where(ok, dist, np.inf).argmin(axis=1)
+    best = cand[np.arange(len(centroid)), first]
+    return np.where(ok.any(axis=1), best, -1)

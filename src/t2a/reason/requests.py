@@ -175,6 +175,8 @@ _NEGATIONS = {
     "unpanel",
     "lose",
     "ditch",
+    "forget",
+    "forgo",
     "scrap",
     "undo",
     "away",
@@ -257,7 +259,7 @@ _SPLITS: tuple[tuple[re.Pattern[str], str], ...] = (
 
 
 def _clauses(text: str) -> list[tuple[str, str]]:
-    t = " " + text.lower().replace("’", "'").replace("-", " ") + " "
+    t = " " + re.sub(r"[|^!]", ".", text.lower()).replace("’", "'").replace("-", " ") + " "
     t = t.replace("'", "")
     t = re.sub(r"\bas well\b", " aswell ", t)
     t = re.sub(r"\bnothing but\b", " only ", t)
@@ -268,7 +270,7 @@ def _clauses(text: str) -> list[tuple[str, str]]:
     out = []
     for piece in t.split("|"):
         mark = ""
-        if piece[:1] in "!^":
+        if piece and piece[0] in "!^":
             mark, piece = piece[0], piece[1:]
         if piece.strip() or mark:
             out.append((mark, piece.strip()))
