@@ -58,6 +58,8 @@ __version__ = "0.1.0.dev0"
 #: Public names defined in modules that load on first use: name -> module.
 _LAZY: dict[str, str] = {
     # "public_name": "t2a.module.path",
+    "Design": "t2a.pipeline.design",
+    "DesignOptions": "t2a.pipeline.options",
     "assign": "t2a.reason.assign",
     "feedback": "t2a.reason.assign",
     "AssignContext": "t2a.reason.context",
@@ -75,6 +77,8 @@ _LAZY: dict[str, str] = {
     "replan_panels": "t2a.assembly.sequence",
     "verify_sequence": "t2a.assembly.verify",
     "Violation": "t2a.assembly.verify",
+    "check_plan": "t2a.robot.check",
+    "FeasibilityReport": "t2a.robot.report",
 }
 
 

@@ -5,9 +5,9 @@ homogeneous matrices of ``tool0`` (the flange) in the controller's ``base``
 frame, metres; joint values are radians in UR's order (shoulder pan, shoulder
 lift, elbow, wrist 1, wrist 2, wrist 3). Inverse kinematics is a damped Newton
 (closed-loop inverse kinematics) on the SE(3) logarithm, started from the
-caller's seed and, if that fails, from a fixed set of seeds covering the arm's
-eight branches; the solution returned is within the joint limits and, among
-those found, the closest to the seed.
+caller's seed and, if that fails, from the arm's closed-form solutions (its up
+to eight branches, `analytic_ik`); the solution returned is within the joint
+limits and, among those found, the closest to the seed.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from t2a.errors import FeasibilityError
 from t2a.robot.params import URParams, ur_params
 from t2a.robot.urdf import JOINT_NAMES, ur_urdf
 
-__all__ = ["UR20", "URArm", "matrix_to_pose", "pose_to_matrix"]
+__all__ = ["UR20", "URArm", "analytic_ik", "matrix_to_pose", "pose_to_matrix"]
 
 _TWO_PI = 2.0 * math.pi
 
@@ -42,15 +42,59 @@ def matrix_to_pose(matrix: np.ndarray) -> np.ndarray:
     return np.concatenate([m[:3, 3], pin.log3(m[:3, :3])])
 
 
-def _seed_set(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
-    """Deterministic seeds: the eight branches (shoulder, elbow, wrist) times two pans."""
-    seeds = []
-    for pan in (0.0, math.pi / 2, -math.pi / 2, math.pi):
-        for lift, elbow in ((-math.pi / 2 + 0.4, 1.2), (-math.pi / 2 - 0.4, -1.2)):
-            for w2 in (-math.pi / 2, math.pi / 2):
-                seeds.append([pan, lift, elbow, -math.pi / 2, w2, 0.0])
-                seeds.append([pan, -math.pi - lift, -elbow, -math.pi / 2, w2, 0.0])
-    return np.clip(np.array(seeds), lower, upper)
+#: Where IK starts without a seed: elbow up, tool pointing down.
+_DEFAULT_SEED = (0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0)
+
+
+def analytic_ik(params: URParams, pose: np.ndarray) -> np.ndarray:
+    """Closed-form IK of a UR arm: up to eight solutions (k, 6) for ``tool0`` at ``pose``.
+
+    The classic geometric solution for the UR's three parallel axes and
+    spherical-like wrist (θ1 from the wrist centre, the wrist from a Z-Y-Z
+    decomposition, θ2 and θ3 from a planar two-link problem). Values are in
+    (-π, π]; they are exact up to rounding and used to seed the Newton refinement.
+
+    Args:
+        params: the arm's DH parameters.
+        pose: 4x4 ``tool0`` in the ``base`` frame (m).
+    """
+    d1, a2, a3, d4, d5, d6 = params.d1, params.a2, params.a3, params.d4, params.d5, params.d6
+    rot, pos = pose[:3, :3], pose[:3, 3]
+    p5 = pos - d6 * rot[:, 2]
+    r = math.hypot(p5[0], p5[1])
+    if r < abs(d4) - 1e-12:
+        return np.zeros((0, 6))
+    psi = math.atan2(p5[1], p5[0])
+    phi = math.asin(max(-1.0, min(1.0, d4 / r)))
+    out = []
+    for t1 in (psi + phi, psi + math.pi - phi):
+        c1, s1 = math.cos(t1), math.sin(t1)
+        # frame 1 (after Rz(t1) Tz(d1) Rx(pi/2)) axes in base
+        r01 = np.array([[c1, 0.0, s1], [s1, 0.0, -c1], [0.0, 1.0, 0.0]])
+        r16 = r01.T @ rot
+        c5 = max(-1.0, min(1.0, r16[2, 2]))
+        for sign in (1.0, -1.0):
+            t5 = sign * math.acos(c5)
+            sb = -math.sin(t5)  # R16 = Rz(t234) Ry(-t5) Rz(t6)
+            if abs(sb) < 1e-10:
+                continue  # wrist singularity: infinitely many solutions
+            t234 = math.atan2(r16[1, 2] / sb, r16[0, 2] / sb)
+            t6 = math.atan2(r16[2, 1] / sb, -r16[2, 0] / sb)
+            z4 = r01 @ np.array([math.sin(t234), -math.cos(t234), 0.0])
+            p3 = p5 - d5 * z4 - d4 * r01[:, 2] - np.array([0.0, 0.0, d1])
+            x, y = r01[:, 0] @ p3, r01[:, 1] @ p3
+            c3 = (x * x + y * y - a2 * a2 - a3 * a3) / (2 * a2 * a3)
+            if abs(c3) > 1.0 + 1e-9:
+                continue
+            c3 = max(-1.0, min(1.0, c3))
+            for t3 in (math.acos(c3), -math.acos(c3)):
+                t2 = math.atan2(y, x) - math.atan2(a3 * math.sin(t3), a2 + a3 * math.cos(t3))
+                t4 = t234 - t2 - t3
+                out.append([t1, t2, t3, t4, t5, t6])
+    if not out:
+        return np.zeros((0, 6))
+    q = np.array(out)
+    return (q + math.pi) % _TWO_PI - math.pi
 
 
 class URArm:
@@ -87,7 +131,6 @@ class URArm:
         self.lower = np.array(self.params.lower, dtype=float)
         self.upper = np.array(self.params.upper, dtype=float)
         self.velocity = np.array(self.params.velocity, dtype=float)
-        self._seeds = _seed_set(self.lower, self.upper)
 
     # --- forward ------------------------------------------------------------
     def fk(self, q: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -125,7 +168,7 @@ class URArm:
             q_seed: the configuration to stay close to (default: the first seed).
             tol: squared norm of the SE(3) error (m, rad) at which to stop.
             max_iter: Newton iterations per seed.
-            restarts: try the built-in seeds when the caller's seed fails.
+            restarts: try every closed-form branch when the caller's seed fails.
 
         Returns:
             A (6,) array within the joint limits, or ``None`` when no seed converges
@@ -134,7 +177,7 @@ class URArm:
         target = pin.SE3(np.asarray(pose, dtype=float))
         goal = self.world_base * target
         seed = None if q_seed is None else np.asarray(q_seed, dtype=float).reshape(6)
-        first = seed if seed is not None else self._seeds[0]
+        first = seed if seed is not None else np.asarray(_DEFAULT_SEED)
         q = self._solve(goal, first, tol, max_iter)
         if q is not None:
             q = self._into_limits(q, first)
@@ -144,18 +187,25 @@ class URArm:
             return None
         best: np.ndarray | None = None
         best_d = math.inf
-        ref = first
-        for s in self._seeds:
-            q = self._solve(goal, s, tol, max_iter)
+        for q in self._branches(goal, target.homogeneous, tol, max_iter):
+            q = self._into_limits(q, first)
             if q is None:
                 continue
-            q = self._into_limits(q, ref)
-            if q is None:
-                continue
-            d = float(np.abs(q - ref).max())
+            d = float(np.abs(q - first).max())
             if d < best_d:
                 best, best_d = q, d
         return best
+
+    def _branches(
+        self, goal: pin.SE3, pose: np.ndarray, tol: float, max_iter: int
+    ) -> list[np.ndarray]:
+        """The closed-form solutions, each polished by Newton on the Pinocchio model."""
+        out = []
+        for q0 in analytic_ik(self.params, pose):
+            q = self._solve(goal, q0, tol, max_iter)
+            if q is not None:
+                out.append(q)
+        return out
 
     def _solve(self, goal: pin.SE3, q0: np.ndarray, tol: float, max_iter: int) -> np.ndarray | None:
         model, data = self.model, self.data
@@ -183,34 +233,30 @@ class URArm:
 
     def _into_limits(self, q: np.ndarray, ref: np.ndarray) -> np.ndarray | None:
         """Shift each joint by multiples of 2π to lie within limits, nearest to ``ref``."""
-        out = q.copy()
-        for i in range(6):
-            lo, hi = self.lower[i], self.upper[i]
-            k_lo = math.ceil((lo - q[i]) / _TWO_PI - 1e-12)
-            k_hi = math.floor((hi - q[i]) / _TWO_PI + 1e-12)
-            if k_lo > k_hi:
-                return None
-            ks = np.arange(k_lo, k_hi + 1)
-            cand = q[i] + ks * _TWO_PI
-            out[i] = cand[np.argmin(np.abs(cand - ref[i]))]
-        return out
+        k_lo = np.ceil((self.lower - q) / _TWO_PI - 1e-12)
+        k_hi = np.floor((self.upper - q) / _TWO_PI + 1e-12)
+        if np.any(k_lo > k_hi):
+            return None
+        k = np.clip(np.round((ref - q) / _TWO_PI), k_lo, k_hi)
+        return q + k * _TWO_PI
 
     def ik_all(self, pose: np.ndarray, tol: float = 1e-14) -> np.ndarray:
-        """Every distinct solution the built-in seeds find (k, 6), within limits."""
-        goal = self.world_base * pin.SE3(np.asarray(pose, dtype=float))
+        """Every distinct solution (k, 6) within the limits, up to eight, ordered by branch.
+
+        Args:
+            pose: 4x4 ``tool0`` in ``base`` (m).
+            tol: squared SE(3) error at which the Newton polish stops.
+        """
+        pose = np.asarray(pose, dtype=float)
+        goal = self.world_base * pin.SE3(pose)
         found: list[np.ndarray] = []
-        for s in self._seeds:
-            q = self._solve(goal, s, tol, 60)
-            if q is None:
-                continue
+        for q in self._branches(goal, pose, tol, 20):
             q = self._into_limits(q, np.zeros(6))
             if q is None:
                 continue
-            if all(np.abs((q - f + math.pi) % _TWO_PI - math.pi).max() > 1e-5 for f in found):
+            if all(np.abs((q - f + math.pi) % _TWO_PI - math.pi).max() > 1e-6 for f in found):
                 found.append(q)
-        if not found:
-            return np.zeros((0, 6))
-        return np.stack(found)
+        return np.stack(found) if found else np.zeros((0, 6))
 
 
 class UR20(URArm):

@@ -1,0 +1,591 @@
+"""`check_plan`: prove, before anyone presses play, that the robot can build a plan.
+
+For every component, in build order, the six steps of the paper's algorithm
+(above pick, pick, lift, pre-place, place, retreat) are solved with IK, each
+seeded from the previous solution so the arm stays close to where it was; the
+grasp may turn by quarter turns about the TCP axis (the parts are symmetric) and
+the turn the arm reaches with the least joint motion that passes the checks is
+kept. Every motion is then sampled as it will run (joint-space straight line for
+transit moves, straight TCP line for approach and retreat) and checked for
+collisions of the arm, gripper and held component with the plate, the sources
+and the components already placed. Ruckig times each segment.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from t2a.errors import FeasibilityError
+from t2a.models import AssemblyPlan, Cell, Component, ComponentLibrary
+from t2a.robot.collision import CollisionScene, holding_transform
+from t2a.robot.gripper import grasp_offset, held_size, yaw_indices
+from t2a.robot.kinematics import URArm, matrix_to_pose, pose_to_matrix
+from t2a.robot.motion import MotionLimits, joint_duration, line_duration, motion_limits
+from t2a.robot.report import STEPS, ComponentCheck, FeasibilityReport, Segment, Step, StepCheck
+
+__all__ = ["check_plan"]
+
+_MAX_LINE_JUMP = 0.1  # rad between neighbouring IK points of a line (1 cm apart)
+
+
+class _Fail(Exception):
+    def __init__(self, step: Step, reason: str, tcp: np.ndarray, *, reachable: bool = True) -> None:
+        super().__init__(reason)
+        self.step, self.reason, self.reachable, self.tcp = step, reason, reachable, tcp
+
+
+class _Checker:
+    def __init__(
+        self,
+        plan: AssemblyPlan,
+        cell: Cell,
+        arm: URArm,
+        limits: MotionLimits,
+        margin: float,
+        resolution: float,
+    ) -> None:
+        self.plan, self.cell, self.arm, self.limits = plan, cell, arm, limits
+        self.lib: ComponentLibrary = plan.library
+        self.resolution = resolution
+        self.scene = CollisionScene(arm, cell, self.lib, plan.components, margin=margin)
+        self.base = pose_to_matrix(cell.base_pose)
+        self.base_inv = np.linalg.inv(self.base)
+        self.tcp = pose_to_matrix(cell.gripper.tcp)
+        self.tcp_inv = np.linalg.inv(self.tcp)
+        p = arm.params
+        tool = float(cell.gripper.tcp[2]) + 0.9 * float(
+            max(self.lib.cube_edge, *self.lib.panel_size)
+        )
+        wrist = p.d5 + p.d6 + tool
+        # highest point (build z) of the structure before each component, and after all
+        tops = [0.0]
+        for c in plan.components:
+            rot = pose_to_matrix(c.pose)[:3, :3]
+            half = 0.5 * np.abs(rot[2]) @ held_size(c.kind, self.lib)
+            tops.append(max(tops[-1], float(c.pose[2] + half)))
+        self.tops = tops
+        self.lever = np.array(
+            [p.reach + tool, p.reach + tool, abs(p.a3) + wrist, wrist, p.d6 + tool, tool]
+        )
+
+    # --- poses ------------------------------------------------------------
+    def tcp_base(self, build_pose: np.ndarray) -> np.ndarray:
+        """A TCP pose in the build frame (4x4) -> TCP in the robot Base frame."""
+        return self.base_inv @ build_pose
+
+    def ik_tcp(self, tcp_base: np.ndarray, seed: np.ndarray) -> np.ndarray | None:
+        return self.arm.ik(tcp_base @ self.tcp_inv, seed)
+
+    # --- motions ----------------------------------------------------------
+    def line(
+        self, q0: np.ndarray, start: np.ndarray, end: np.ndarray, step: Step
+    ) -> tuple[np.ndarray, float, float]:
+        """Joint path of a straight TCP move (Base frame 4x4 poses), length and safe speed."""
+        length = float(np.linalg.norm(end[:3, 3] - start[:3, 3]))
+        n = max(math.ceil(length / self.resolution), 1) + 1
+        rot = start[:3, :3].T @ end[:3, :3]
+        w = pin.log3(rot)
+        path = [q0]
+        q = q0
+        for s in np.linspace(0.0, 1.0, n)[1:]:
+            pose = np.eye(4)
+            pose[:3, :3] = start[:3, :3] @ pin.exp3(w * s)
+            pose[:3, 3] = start[:3, 3] * (1 - s) + end[:3, 3] * s
+            nxt = self.arm.ik(pose @ self.tcp_inv, q, restarts=False)
+            if nxt is None:
+                raise _Fail(step, "the straight move leaves the workspace", end, reachable=False)
+            if np.abs(nxt - q).max() > _MAX_LINE_JUMP:
+                raise _Fail(
+                    step,
+                    "the straight move passes through a singularity (the joints jump "
+                    f"{np.abs(nxt - q).max():.2f} rad in {length / (n - 1) * 1000:.0f} mm)",
+                    end,
+                    reachable=False,
+                )
+            path.append(nxt)
+            q = nxt
+        arr = np.array(path)
+        speed = self.limits.linear_speed
+        if length > 1e-9:
+            ds = length / (n - 1)
+            rate = np.abs(np.diff(arr, axis=0)).max(axis=0) / ds  # rad per metre
+            with np.errstate(divide="ignore"):
+                allowed = np.min(np.where(rate > 0, self.limits.velocity / rate, np.inf))
+            speed = float(min(speed, allowed))
+        return arr, length, speed
+
+    def collide_path(self, path: np.ndarray, step: Step, dense: bool, tcp: np.ndarray) -> None:
+        """Check a joint path for collisions.
+
+        With ``dense`` each piece between path points is a joint-space straight line,
+        walked by conservative advancement: from each sample the next one is as far
+        as the clearance bound allows (no point of the robot moves farther than the
+        bound, given per-joint lever arms), and never less than ``resolution``.
+        Without it only the path points are checked (they are ``resolution`` apart).
+        """
+        scene = self.scene
+        if not dense:
+            for q in path:
+                hits = scene.collisions(q)
+                if hits:
+                    raise _Fail(step, f"collision: {hits[0]}", tcp)
+            return
+        for a, b in itertools.pairwise(path):
+            reach = float(np.abs(b - a) @ self.lever)  # max point travel over the piece, m
+            s = 0.0
+            while True:
+                clearance, hits = scene.probe(a + (b - a) * s)
+                if hits:
+                    raise _Fail(step, f"collision: {hits[0]}", tcp)
+                if s >= 1.0 or reach <= 0:
+                    break
+                s = min(1.0, s + max(clearance, self.resolution) / reach)
+        hits = scene.collisions(path[-1])
+        if hits:
+            raise _Fail(step, f"collision: {hits[0]}", tcp)
+
+    def transit(
+        self,
+        q_from: np.ndarray,
+        t_from: np.ndarray,
+        q_to: np.ndarray,
+        t_to: np.ndarray,
+        step: Step,
+        component: int,
+        holding: bool,
+        top: float,
+    ) -> tuple[list[Segment], np.ndarray]:
+        """Segments of a collision-free transit, and the joint values it ends at.
+
+        First the direct joint-space move. If that collides: straight up to a
+        clearance height (``h_safe`` plus the largest part above ``top``, the
+        highest point of the structure so far, build z), a joint-space move there
+        to above the target, and straight down onto it.
+        """
+        try:
+            self.collide_path(np.array([q_from, q_to]), step, dense=True, tcp=t_to)
+            seg = self._seg(
+                "transit",
+                step,
+                component,
+                holding,
+                np.array([q_from, q_to]),
+                t_from,
+                t_to,
+                duration=joint_duration(q_from, q_to, self.limits),
+            )
+            return [seg], q_to
+        except _Fail as direct:
+            first = direct
+        b_from, b_to = self.base @ t_from, self.base @ t_to
+        part = max(self.lib.cube_edge, *self.lib.panel_size)
+        z_clear = max(top + self.cell.safe_height + part, b_from[2, 3], b_to[2, 3])
+        up_from, up_to = b_from.copy(), b_to.copy()
+        up_from[2, 3] = up_to[2, 3] = z_clear
+        t_up_from, t_up_to = self.base_inv @ up_from, self.base_inv @ up_to
+        segs: list[Segment] = []
+        try:
+            q = q_from
+            if z_clear - b_from[2, 3] > 1e-6:
+                rise, length, speed = self.line(q_from, t_from, t_up_from, step)
+                self.collide_path(rise, step, dense=False, tcp=t_up_from)
+                segs.append(
+                    self._seg(
+                        "line", step, component, holding, rise, t_from, t_up_from, length, speed
+                    )
+                )
+                q = rise[-1]
+            q_up_to = self.ik_tcp(t_up_to, q_to)
+            if q_up_to is None:
+                raise _Fail(step, self._unreachable(t_up_to), t_up_to, reachable=False)
+            self.collide_path(np.array([q, q_up_to]), step, dense=True, tcp=t_up_to)
+            segs.append(
+                self._seg(
+                    "transit",
+                    step,
+                    component,
+                    holding,
+                    np.array([q, q_up_to]),
+                    t_up_from,
+                    t_up_to,
+                    duration=joint_duration(q, q_up_to, self.limits),
+                )
+            )
+            q = q_up_to
+            if z_clear - b_to[2, 3] > 1e-6:
+                down, length, speed = self.line(q_up_to, t_up_to, t_to, step)
+                self.collide_path(down, step, dense=False, tcp=t_to)
+                segs.append(
+                    self._seg("line", step, component, holding, down, t_up_to, t_to, length, speed)
+                )
+                q = down[-1]
+        except _Fail as f:
+            raise _Fail(
+                step,
+                f"{first.reason}; also over the top at z = {z_clear:.2f} m: {f.reason}",
+                f.tcp,
+                reachable=f.reachable,
+            ) from None
+        return segs, q
+
+    # --- one component ----------------------------------------------------
+    def component(
+        self, i: int, comp: Component, q_prev: np.ndarray, picked: int
+    ) -> tuple[ComponentCheck, np.ndarray]:
+        lib, cell = self.lib, self.cell
+        if (comp.kind == "structural") != (comp.s == 0):
+            raise FeasibilityError(
+                f"component {i} is a {comp.kind} picked from source S{comp.s}; cubes come "
+                f"from S0 and panels from S1. Fix the plan (t2a.plan_assembly sets this)."
+            )
+        source = pose_to_matrix(cell.s0_pose if comp.s == 0 else cell.s1_pose)
+        if comp.s == 1:
+            if picked >= cell.s1_count:
+                return self._fail_all(i, comp, "above_pick", "the S1 panel stack is empty"), q_prev
+            source[2, 3] -= picked * lib.panel_thickness
+        target = pose_to_matrix(comp.pose)
+        up = np.eye(4)
+        up[2, 3] = cell.safe_height
+        back = np.eye(4)
+        back[:3, 3] = -comp.approach * cell.safe_height
+        yaws = yaw_indices(comp.kind, lib)
+        steps: list[StepCheck] = []
+        segments: list[Segment] = []
+
+        # pick: the yaw with the least joint motion that passes
+        pick_tries = self._tries(comp.kind, yaws, source, up, q_prev)
+        first_fail: _Fail | None = None
+        chosen = None
+        for _cost, k, t_above, t_pick, q_above in pick_tries:
+            if q_above is None:
+                first_fail = first_fail or _Fail(
+                    "above_pick", self._unreachable(t_above), t_above, reachable=False
+                )
+                continue
+            try:
+                hold = (
+                    "structural" if comp.s == 0 else "panel",
+                    holding_transform(comp.kind, lib, k),
+                )
+                self.scene.set_state(placed=i, holding=None, source_parts=True, stack_picked=picked)
+                t_prev = self.arm.fk(q_prev) @ self.tcp
+                into, q_above = self.transit(
+                    q_prev, t_prev, q_above, t_above, "above_pick", i, False, self.tops[i]
+                )
+                down, length, speed = self.line(q_above, t_above, t_pick, "pick")
+                self.collide_path(down, "pick", dense=False, tcp=t_pick)
+                self.scene.set_state(
+                    placed=i,
+                    holding=hold,
+                    source_parts=(comp.s != 0, comp.s != 1),
+                    stack_picked=picked + (comp.s == 1),
+                )
+                self.collide_path(down[::-1], "lift", dense=False, tcp=t_above)
+                chosen = (k, t_above, t_pick, q_above, down, length, speed, hold, into)
+                break
+            except _Fail as f:
+                first_fail = first_fail or f
+        if chosen is None:
+            assert first_fail is not None
+            return self._fail_from(i, comp, first_fail), q_prev
+        k_pick, t_above, t_pick, q_above, down, length, speed, hold, into = chosen
+        segments += [
+            *into,
+            self._seg("line", "pick", i, False, down, t_above, t_pick, length, speed),
+            self._seg("line", "lift", i, True, down[::-1], t_pick, t_above, length, speed),
+        ]
+        steps += [
+            self._ok("above_pick", t_above, q_above),
+            self._ok("pick", t_pick, down[-1]),
+            self._ok("lift", t_above, q_above),
+        ]
+
+        # place
+        place_tries = self._tries(comp.kind, yaws, target, back, q_above)
+        first_fail = None
+        placed = None
+        src_parts = (comp.s != 0, comp.s != 1)
+        after = picked + (comp.s == 1)
+        for _cost, k, t_pre, t_place, q_pre in place_tries:
+            if q_pre is None:
+                first_fail = first_fail or _Fail(
+                    "pre_place", self._unreachable(t_pre), t_pre, reachable=False
+                )
+                continue
+            try:
+                self.scene.set_state(
+                    placed=i, holding=hold, source_parts=src_parts, stack_picked=after
+                )
+                over, q_pre = self.transit(
+                    q_above, t_above, q_pre, t_pre, "pre_place", i, True, self.tops[i]
+                )
+                approach, length2, speed2 = self.line(q_pre, t_pre, t_place, "place")
+                self.collide_path(approach, "place", dense=False, tcp=t_place)
+                self.scene.set_state(
+                    placed=i + 1, holding=None, source_parts=src_parts, stack_picked=after
+                )
+                self.collide_path(approach[::-1], "retreat", dense=False, tcp=t_pre)
+                placed = (k, t_pre, t_place, q_pre, approach, length2, speed2, over)
+                break
+            except _Fail as f:
+                first_fail = first_fail or f
+        if placed is None:
+            assert first_fail is not None
+            bad = self._fail_from(i, comp, first_fail)
+            steps += [s for s in bad.steps if s.step in ("pre_place", "place", "retreat")]
+            return ComponentCheck(
+                index=i,
+                kind=comp.kind,
+                label=comp.label,
+                pose=comp.pose,
+                steps=tuple(steps),
+                grasp_yaw=(k_pick, 0),
+            ), q_above
+        k_place, t_pre, t_place, q_pre, approach, length2, speed2, over = placed
+        segments += [
+            *over,
+            self._seg("line", "place", i, True, approach, t_pre, t_place, length2, speed2),
+            self._seg("line", "retreat", i, False, approach[::-1], t_place, t_pre, length2, speed2),
+        ]
+        steps += [
+            self._ok("pre_place", t_pre, q_pre),
+            self._ok("place", t_place, approach[-1]),
+            self._ok("retreat", t_pre, q_pre),
+        ]
+        cycle = sum(s.duration for s in segments) + 2 * self.gripper_time
+        return ComponentCheck(
+            index=i,
+            kind=comp.kind,
+            label=comp.label,
+            pose=comp.pose,
+            steps=tuple(steps),
+            segments=tuple(segments),
+            grasp_yaw=(k_pick, k_place),
+            cycle_time=cycle,
+        ), q_pre
+
+    gripper_time = 0.5
+
+    # --- helpers ----------------------------------------------------------
+    max_tries = 8
+
+    def _tries(
+        self,
+        kind: str,
+        yaws: tuple[int, ...],
+        frame: np.ndarray,
+        offset: np.ndarray,
+        q_ref: np.ndarray,
+    ) -> list[tuple[float, int, np.ndarray, np.ndarray, np.ndarray | None]]:
+        """Grasp candidates ``(cost, yaw, TCP before, TCP at the part, joints before)``.
+
+        First the solution seeded from ``q_ref`` for the cheapest quarter turn, then
+        the arm's other branches for that turn, then the other turns; the cost is
+        the largest point travel (m) from ``q_ref``.
+        """
+        seeded = []
+        for k in yaws:
+            g = grasp_offset(kind, self.lib, k)
+            t_end = self.tcp_base(frame @ g)
+            t_at = self.tcp_base(offset @ frame @ g)
+            q = self.ik_tcp(t_at, q_ref)
+            cost = math.inf if q is None else float(np.abs(q - q_ref) @ self.lever)
+            seeded.append((cost, k, t_at, t_end, q))
+        seeded.sort(key=lambda x: x[0])
+        best = seeded[0]
+        alts = []
+        if best[4] is not None:
+            for q in self.arm.ik_all(best[2] @ self.tcp_inv):
+                q = self.arm._into_limits(q, q_ref)
+                if q is None or np.abs(q - best[4]).max() < 1e-3:
+                    continue
+                alts.append((float(np.abs(q - q_ref) @ self.lever), best[1], best[2], best[3], q))
+            alts.sort(key=lambda x: x[0])
+        return [best, *alts, *seeded[1:]][: self.max_tries]
+
+    def _seg(
+        self,
+        kind: str,
+        step: Step,
+        i: int,
+        holding: bool,
+        path: np.ndarray,
+        start: np.ndarray,
+        end: np.ndarray,
+        length: float = 0.0,
+        speed: float = 0.0,
+        duration: float | None = None,
+    ) -> Segment:
+        if duration is None:
+            lim = self.limits.model_copy(update={"linear_speed": max(speed, 1e-3)})
+            duration = line_duration(length, lim)
+        return Segment(
+            kind=kind,  # type: ignore[arg-type]
+            step=step,
+            component=i,
+            holding=holding,
+            path=path,
+            tcp_start=matrix_to_pose(start),
+            tcp_end=matrix_to_pose(end),
+            length=length,
+            speed=speed,
+            duration=duration,
+        )
+
+    @staticmethod
+    def _ok(step: Step, tcp: np.ndarray, q: np.ndarray) -> StepCheck:
+        return StepCheck(
+            step=step, tcp=matrix_to_pose(tcp), q=q, reachable=True, collision_free=True
+        )
+
+    def _unreachable(self, tcp_base: np.ndarray) -> str:
+        x, y, z = tcp_base[:3, 3]
+        dist = float(np.hypot(x, y))
+        return (
+            f"no joint solution within the limits for the TCP at ({x:.3f}, {y:.3f}, {z:.3f}) m "
+            f"in the robot Base frame ({dist:.2f} m from the base axis; reach "
+            f"{self.arm.params.reach} m to the flange)"
+        )
+
+    def _fail_from(self, i: int, comp: Component, fail: _Fail) -> ComponentCheck:
+        return self._fail_all(
+            i, comp, fail.step, fail.reason, reachable=fail.reachable, tcp=fail.tcp
+        )
+
+    def _fail_all(
+        self,
+        i: int,
+        comp: Component,
+        step: Step,
+        reason: str,
+        *,
+        reachable: bool = False,
+        tcp: np.ndarray | None = None,
+    ) -> ComponentCheck:
+        """Steps from the failing one on: it with its reason, the rest not checked."""
+        pose = matrix_to_pose(tcp) if tcp is not None else np.zeros(6)
+        out = []
+        for s in STEPS[STEPS.index(step) :]:
+            if s == step:
+                out.append(
+                    StepCheck(
+                        step=s, tcp=pose, reachable=reachable, collision_free=False, reason=reason
+                    )
+                )
+            else:
+                out.append(
+                    StepCheck(
+                        step=s,
+                        tcp=pose,
+                        reachable=False,
+                        collision_free=False,
+                        reason="not checked: an earlier step failed",
+                    )
+                )
+        return ComponentCheck(
+            index=i, kind=comp.kind, label=comp.label, pose=comp.pose, steps=tuple(out)
+        )
+
+
+def check_plan(
+    plan: AssemblyPlan,
+    cell: Cell | None = None,
+    *,
+    arm: URArm | None = None,
+    speed: float = 0.5,
+    limits: MotionLimits | None = None,
+    margin: float = 0.002,
+    resolution: float = 0.01,
+    gripper_time: float = 0.5,
+    search_placement: bool = False,
+) -> FeasibilityReport:
+    """Check every step of every component of ``plan`` in ``cell``.
+
+    Args:
+        plan: the assembly plan (build frame).
+        cell: the robot cell; default ``plan.cell``.
+        arm: the arm model; default the cell's robot (``URArm(cell.robot)``).
+        speed: fraction of the joint speed limits to plan transit moves with.
+        limits: explicit motion limits (overrides ``speed``).
+        margin: shrink of component boxes per side (m), so flush contact is not a collision.
+        resolution: largest distance (m) any point of the arm moves between collision
+            samples on transit moves, and the IK point spacing on straight moves.
+        gripper_time: seconds per gripper close or open, added to the cycle times.
+        search_placement: first move the structure on the plate (x, y, yaw) to where
+            the most components are reachable (`t2a.robot.placement.search_placement`).
+
+    Returns:
+        A `FeasibilityReport`: per component and step reachable, collision-free and
+        why not, plus the checked motion. Infeasible plans are reported, not raised;
+        call ``report.raise_if_infeasible()`` to turn failures into an error.
+
+    Raises:
+        FeasibilityError: the cell itself is unusable (home outside the limits or in
+            collision) or a component names the wrong source.
+    """
+    cell = cell or plan.cell
+    arm = arm or URArm(cell.robot)
+    limits = limits or motion_limits(arm.params, speed=speed)
+    offset = (0.0, 0.0, 0.0)
+    if search_placement:
+        from t2a.robot.placement import apply_placement
+        from t2a.robot.placement import search_placement as _search
+
+        found = _search(plan, cell, arm=arm)
+        plan = apply_placement(plan, found.x, found.y, found.yaw)
+        offset = (found.x, found.y, found.yaw)
+    checker = _Checker(plan, cell, arm, limits, margin, resolution)
+    checker.gripper_time = gripper_time
+    home = np.asarray(cell.home_q, float)
+    if not arm.within_limits(home):
+        raise FeasibilityError(
+            f"the cell's home configuration {np.round(home, 3).tolist()} rad is outside the "
+            f"{arm.params.name} joint limits; set Cell.home_q within them"
+        )
+    checker.scene.set_state(placed=0, holding=None, source_parts=True, stack_picked=0)
+    hits = checker.scene.collisions(home)
+    if hits:
+        raise FeasibilityError(
+            f"the cell's home configuration collides ({hits[0]}); choose another Cell.home_q"
+        )
+    q = home
+    picked = 0
+    comps = []
+    for i, comp in enumerate(plan.components):
+        result, q = checker.component(i, comp, q, picked)
+        picked += comp.s == 1
+        comps.append(result)
+    final: tuple[Segment, ...] = ()
+    final_ok, final_reason = True, ""
+    if not np.allclose(q, home):
+        checker.scene.set_state(
+            placed=len(plan.components), holding=None, source_parts=True, stack_picked=picked
+        )
+        start = arm.fk(q) @ checker.tcp
+        end = arm.fk(home) @ checker.tcp
+        try:
+            segs, _ = checker.transit(q, start, home, end, "home", -1, False, checker.tops[-1])
+            final = tuple(segs)
+        except _Fail as f:
+            final_ok, final_reason = False, f"the way back home: {f.reason}"
+    ok = final_ok and all(c.ok for c in comps)
+    total = sum(c.cycle_time for c in comps) + sum(s.duration for s in final)
+    return FeasibilityReport(
+        robot=arm.params.name,
+        ok=ok,
+        home=home,
+        tcp=cell.gripper.tcp,
+        components=tuple(comps),
+        final=final,
+        limits=limits,
+        gripper_time=gripper_time,
+        margin=margin,
+        resolution=resolution,
+        placement=offset,
+        total_time=total,
+        final_reason=final_reason,
+    )

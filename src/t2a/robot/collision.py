@@ -1,0 +1,428 @@
+"""Collision checks of the arm, gripper and held component in the cell.
+
+`CollisionScene` holds one Pinocchio geometry model: the arm's cylinders from
+the URDF, the gripper boxes and the held component (fixed to the wrist 3
+joint), and in the cell the plate, the S0 feeder with the cube waiting on it,
+the S1 stack with its top panel, and every component of the plan. Which of
+them take part changes along the build (`set_state`): components already placed
+are obstacles, the held one moves with the gripper, the source part sits on
+its source until picked.
+
+Geometry is checked with coal through Pinocchio (`pinocchio.computeCollision`)
+on the candidate pairs a vectorized bounding-sphere test leaves. Boxes of
+components are shrunk by ``margin`` on every side, so parts that touch flush
+(a cube on the plate, two cubes side by side) do not count as colliding,
+while anything that overlaps by more than ``2 * margin`` does.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from t2a.models import Cell, Component, ComponentLibrary
+from t2a.robot.gripper import grasp_offset, gripper_shape, held_size
+from t2a.robot.kinematics import URArm, pose_to_matrix
+
+__all__ = ["CollisionScene", "Contact"]
+
+
+@dataclass(frozen=True)
+class Contact:
+    """A colliding pair: the robot-side object and the obstacle, by name."""
+
+    robot: str
+    obstacle: str
+
+    def __str__(self) -> str:
+        return f"{self.robot} hits {self.obstacle}"
+
+
+def _spheres(obj: pin.GeometryObject) -> tuple[np.ndarray, np.ndarray]:
+    """Spheres covering a box or cylinder, in the object's frame: centres (n, 3), radii (n,)."""
+    geom = obj.geometry
+    if isinstance(geom, coal.Cylinder):
+        axis, half, cross = 2, float(geom.halfLength), float(geom.radius)
+    elif isinstance(geom, coal.Box):
+        hs = np.asarray(geom.halfSide, float)
+        axis = int(np.argmax(hs))
+        half = float(hs[axis])
+        cross = float(np.linalg.norm(np.delete(hs, axis)))
+    else:  # pragma: no cover - only boxes and cylinders are built
+        raise TypeError(f"no sphere cover for {type(geom).__name__}")
+    n = max(1, math.ceil(half / max(cross, 1e-6)))
+    centres = np.zeros((n, 3))
+    centres[:, axis] = -half + (2 * np.arange(n) + 1) * half / n
+    return centres, np.full(n, math.hypot(cross, half / n))
+
+
+class CollisionScene:
+    """The cell's collision world for one plan.
+
+    Args:
+        arm: the arm (its URDF carries the link cylinders).
+        cell: the cell (base pose, plate, sources, gripper).
+        library: component sizes.
+        components: the plan's components in build order (build frame).
+        margin: shrink of every component box per side (m).
+    """
+
+    def __init__(
+        self,
+        arm: URArm,
+        cell: Cell,
+        library: ComponentLibrary,
+        components: Sequence[Component],
+        *,
+        margin: float = 0.002,
+    ) -> None:
+        self.arm, self.cell, self.library, self.margin = arm, cell, library, margin
+        gm = pin.buildGeomFromUrdfString(arm.model, arm.urdf, pin.COLLISION)
+        self.geom_model = gm
+        self.world_build = arm.world_base.homogeneous @ np.linalg.inv(
+            pose_to_matrix(cell.base_pose)
+        )
+        joint6 = arm.model.getJointId("wrist_3_joint")
+        self._joint6 = joint6
+        self._tool_in_joint = arm.model.frames[arm.tool_frame].placement.homogeneous
+        self.tool_tcp = pose_to_matrix(cell.gripper.tcp)
+        links = list(range(gm.ngeoms))
+        self._wrist_links = [i for i in links if gm.geometryObjects[i].parentJoint >= 5]
+        # gripper boxes, fixed to wrist 3
+        shape = gripper_shape(cell.gripper)
+        self._gripper = []
+        for k, (size, pose) in enumerate(shape.boxes(cell.gripper, cell.gripper.open_width)):
+            placement = self._tool_in_joint @ self.tool_tcp @ pose
+            self._gripper.append(self._add(f"gripper_{k}", joint6, placement, size))
+        # held parts: one box per kind, placement set per grasp
+        self._held = {
+            kind: self._add(
+                f"held_{kind}", joint6, np.eye(4), held_size(kind, library) - 2 * margin
+            )
+            for kind in ("structural", "panel")
+        }
+        # environment
+        w, d = cell.plate_size
+        t = cell.plate_thickness
+        plate = np.eye(4)
+        plate[2, 3] = -t / 2 - margin
+        self._plate = self._env("plate", plate, np.array([w, d, t]))
+        self._source: dict[int, tuple[int, int]] = {}
+        self._build_sources()
+        self._components = [
+            self._env(
+                f"component {i} ({c.kind})",
+                pose_to_matrix(c.pose),
+                held_size(c.kind, library) - 2 * margin,
+            )
+            for i, c in enumerate(components)
+        ]
+        robot = self._robot_objects()
+        env = [self._plate, *[i for pair in self._source.values() for i in pair]]
+        env += self._components
+        self._robot_ids = np.array(robot)
+        self._env_ids = np.array(env)
+        self._pair_index = np.full((gm.ngeoms, gm.ngeoms), -1, dtype=np.int64)
+        for r in robot:
+            for e in env:
+                self._pair(r, e)
+        joint_of = [g.parentJoint for g in gm.geometryObjects]
+        self._self_pairs: list[tuple[int, int]] = []
+        for r in (*self._gripper, *self._held.values()):
+            self._self_pairs += [(r, link) for link in links if joint_of[link] <= 3]
+        for r in self._wrist_links:
+            self._self_pairs += [(r, link) for link in links if joint_of[link] <= 2]
+        for a, b in self._self_pairs:
+            self._pair(a, b)
+        self.geom_data = pin.GeometryData(gm)
+        for req in self.geom_data.collisionRequests:
+            # Pinocchio's defaults (no contact, cached GJK guess) miss coincident boxes
+            req.enable_contact = True
+            req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+        self._names = [g.name for g in gm.geometryObjects]
+        self._joint_of = np.array(joint_of)
+        self._local_spheres = {i: _spheres(gm.geometryObjects[i]) for i in range(gm.ngeoms)}
+        self._active = np.zeros(gm.ngeoms, dtype=bool)
+        self._active[links] = True
+        self._active[self._gripper] = True
+        self._active[self._plate] = True
+        self.set_state(placed=0, holding=None, source_parts=True, stack_picked=0)
+
+    # --- building ---------------------------------------------------------
+    def _add(self, name: str, joint: int, placement: np.ndarray, size: np.ndarray) -> int:
+        size = np.maximum(np.asarray(size, float), 1e-4)
+        obj = pin.GeometryObject(name, joint, 0, pin.SE3(placement), coal.Box(*size))
+        return int(self.geom_model.addGeometryObject(obj))
+
+    def _env(self, name: str, pose_build: np.ndarray, size: np.ndarray) -> int:
+        return self._add(name, 0, self.world_build @ pose_build, size)
+
+    def _build_sources(self) -> None:
+        cell, lib, m = self.cell, self.library, self.margin
+        floor = -cell.plate_thickness
+        # S0: a feeder table under the waiting cube, and the cube itself
+        s0 = pose_to_matrix(cell.s0_pose)
+        top = float(s0[2, 3]) - lib.cube_edge / 2
+        table = s0.copy()
+        table[2, 3] = (top + floor) / 2 - m
+        part = s0.copy()
+        self._s0_table = table
+        self._source[0] = (
+            self._env("S0 feeder", table, np.array([0.3, 0.3, max(top - floor, 0.01)])),
+            self._env("cube waiting at S0", part, held_size("structural", lib) - 2 * m),
+        )
+        # S1: the stack under the top panel, and the top panel itself
+        s1 = pose_to_matrix(cell.s1_pose)
+        w, h = lib.panel_size
+        height = cell.s1_count * lib.panel_thickness
+        stack = s1.copy()
+        self._s1_stack = stack
+        self._source[1] = (
+            self._env("S1 stack", stack, np.array([w, h, height])),
+            self._env("top panel of S1", s1, held_size("panel", lib) - 2 * m),
+        )
+
+    def _robot_objects(self) -> list[int]:
+        moving = [
+            i
+            for i in range(self.geom_model.ngeoms)
+            if self.geom_model.geometryObjects[i].parentJoint >= 1
+            and i not in self._gripper
+            and i not in self._held.values()
+        ]
+        return [*moving, *self._gripper, *self._held.values()]
+
+    def _pair(self, a: int, b: int) -> None:
+        if self._pair_index[a, b] >= 0:
+            return
+        self.geom_model.addCollisionPair(pin.CollisionPair(a, b))
+        idx = len(self.geom_model.collisionPairs) - 1
+        self._pair_index[a, b] = self._pair_index[b, a] = idx
+
+    # --- state ------------------------------------------------------------
+    def set_state(
+        self,
+        *,
+        placed: int,
+        holding: tuple[str, np.ndarray] | None,
+        source_parts: bool | tuple[bool, bool],
+        stack_picked: int,
+    ) -> None:
+        """Choose what takes part in the next checks.
+
+        Args:
+            placed: components ``0 .. placed-1`` stand in the structure.
+            holding: ``(kind, T_tcp_part)`` of the part in the gripper, or ``None``.
+            source_parts: whether the parts waiting at S0 and S1 are there.
+            stack_picked: panels already taken from S1 (the stack is that much lower).
+        """
+        gm = self.geom_model
+        comps = np.array(self._components, dtype=int)
+        self._active[comps] = False
+        self._active[comps[:placed]] = True
+        for kind, idx in self._held.items():
+            self._active[idx] = holding is not None and holding[0] == kind
+            if holding is not None and holding[0] == kind:
+                placement = self._tool_in_joint @ self.tool_tcp @ holding[1]
+                gm.geometryObjects[idx].placement = pin.SE3(placement)
+        parts = (source_parts, source_parts) if isinstance(source_parts, bool) else source_parts
+        lib, m = self.library, self.margin
+        drop = stack_picked * lib.panel_thickness
+        s1 = pose_to_matrix(self.cell.s1_pose)
+        s1[2, 3] -= drop
+        height = self.cell.s1_count * lib.panel_thickness
+        stack = s1.copy()
+        stack[2, 3] -= lib.panel_thickness / 2 + height / 2 + m
+        stack_id, top_id = self._source[1]
+        gm.geometryObjects[stack_id].placement = pin.SE3(self.world_build @ stack)
+        gm.geometryObjects[top_id].placement = pin.SE3(self.world_build @ s1)
+        for s, (base_id, part_id) in self._source.items():
+            self._active[base_id] = True
+            self._active[part_id] = bool(parts[s])
+        if stack_picked >= self.cell.s1_count:
+            self._active[top_id] = False
+        self._refresh()
+
+    def _refresh(self) -> None:
+        """Rebuild the arrays the bounds use after the active set or placements changed."""
+        gm = self.geom_model
+        pin.updateGeometryPlacements(
+            self.arm.model, self.arm.data, gm, self.geom_data, np.zeros(self.arm.model.nq)
+        )
+        env = self._env_ids[self._active[self._env_ids]]
+        self._env_active = env
+        lo, hi = [], []
+        for e in env:
+            m = self.geom_data.oMg[int(e)]
+            half = np.abs(m.rotation) @ gm.geometryObjects[int(e)].geometry.halfSide
+            lo.append(m.translation - half)
+            hi.append(m.translation + half)
+        self._env_lo = np.array(lo).reshape(-1, 3)
+        self._env_hi = np.array(hi).reshape(-1, 3)
+        # two levels: the placed components are tested one by one only by the spheres
+        # that come near their common box
+        is_comp = np.isin(env, np.array(self._components, dtype=int))
+        self._lvl_single = np.nonzero(~is_comp)[0]
+        self._lvl_comp = np.nonzero(is_comp)[0]
+        if len(self._lvl_comp):
+            self._comp_lo = self._env_lo[self._lvl_comp].min(axis=0)
+            self._comp_hi = self._env_hi[self._lvl_comp].max(axis=0)
+        robot = self._robot_ids[self._active[self._robot_ids]]
+        self._robot_active = robot
+        # spheres of the active robot objects, grouped by joint, in joint frames
+        groups: dict[int, list[tuple[np.ndarray, np.ndarray, int]]] = {}
+        for r in robot:
+            r = int(r)
+            placement = gm.geometryObjects[r].placement.homogeneous
+            c, rad = self._local_spheres[r]
+            c = c @ placement[:3, :3].T + placement[:3, 3]
+            groups.setdefault(int(self._joint_of[r]), []).append((c, rad, r))
+        self._sphere_joints = sorted(groups)
+        self._sphere_local = [
+            np.concatenate([g[0] for g in groups[j]]) for j in self._sphere_joints
+        ]
+        self._sphere_radius = np.concatenate(
+            [np.concatenate([g[1] for g in groups[j]]) for j in self._sphere_joints]
+        )
+        self._sphere_owner = np.concatenate(
+            [
+                np.concatenate([np.full(len(g[1]), g[2]) for g in groups[j]])
+                for j in self._sphere_joints
+            ]
+        )
+        self._self_active = [(a, b) for a, b in self._self_pairs if self._active[a]]
+        # self pairs as flat sphere-index pairs into [moving spheres, fixed spheres]
+        owner = self._sphere_owner
+        n_moving = len(owner)
+        fixed_c, fixed_r, fixed_at = [], [], {}
+        ia_all, ib_all, starts, pairs = [], [], [], []
+        for a, b in self._self_active:
+            ia = np.nonzero(owner == a)[0]
+            if self._joint_of[b] == 0:
+                if b not in fixed_at:
+                    c, rad = self._local_spheres[b]
+                    m = gm.geometryObjects[b].placement.homogeneous
+                    at = n_moving + sum(len(x) for x in fixed_r)
+                    fixed_at[b] = np.arange(at, at + len(rad))
+                    fixed_c.append(c @ m[:3, :3].T + m[:3, 3])
+                    fixed_r.append(rad)
+                ib = fixed_at[b]
+            else:
+                ib = np.nonzero(owner == b)[0]
+            if not len(ia) or not len(ib):
+                continue
+            ii, jj = np.meshgrid(ia, ib, indexing="ij")
+            starts.append(sum(len(x) for x in ia_all))
+            ia_all.append(ii.ravel())
+            ib_all.append(jj.ravel())
+            pairs.append((a, b))
+        self._fixed_c = np.concatenate(fixed_c) if fixed_c else np.zeros((0, 3))
+        self._all_r = np.concatenate([self._sphere_radius, *fixed_r])
+        self._self_i = np.concatenate(ia_all) if ia_all else np.zeros(0, int)
+        self._self_j = np.concatenate(ib_all) if ib_all else np.zeros(0, int)
+        self._self_starts = np.array(starts, dtype=int)
+        self._self_pairs_active = pairs
+
+    def _sphere_centres(self, q: np.ndarray) -> np.ndarray:
+        data = self.arm.data
+        pin.forwardKinematics(self.arm.model, data, q)
+        out = []
+        for j, local in zip(self._sphere_joints, self._sphere_local):
+            m = data.oMi[j]
+            out.append(local @ m.rotation.T + m.translation)
+        return np.concatenate(out)
+
+    # --- queries ----------------------------------------------------------
+    def probe(self, q: np.ndarray, *, first: bool = True) -> tuple[float, list[Contact]]:
+        """A lower bound on the clearance (m) at joint values ``q``, and the contacts.
+
+        The bound comes from spheres covering the robot's objects and the axis-aligned
+        boxes around the obstacles; pairs whose bound is not positive go to coal. A
+        pair that coal finds free contributes a clearance of zero.
+        """
+        q = np.asarray(q, float)
+        centres = self._sphere_centres(q)
+        radius, owner = self._sphere_radius, self._sphere_owner
+        clearance = math.inf
+        candidates: list[tuple[int, int]] = []
+        rows_all, cols_all = [], []
+
+        def gaps(sel: np.ndarray, env_rows: np.ndarray) -> np.ndarray:
+            c = centres[sel][:, None, :]
+            near = np.maximum(
+                np.minimum(c, self._env_hi[env_rows][None]), self._env_lo[env_rows][None]
+            )
+            d = near - c
+            return np.sqrt((d * d).sum(axis=2)) - radius[sel][:, None]
+
+        every = np.arange(len(centres))
+        if len(self._lvl_single):
+            g = gaps(every, self._lvl_single)
+            close = g <= 0
+            r, c = np.nonzero(close)
+            rows_all.append(r)
+            cols_all.append(self._lvl_single[c])
+            if (~close).any():
+                clearance = float(g[~close].min())
+        if len(self._lvl_comp):
+            c = centres[:, None, :]
+            near = np.maximum(np.minimum(c, self._comp_hi), self._comp_lo)
+            d = near - c
+            box_gap = np.sqrt((d * d).sum(axis=2))[:, 0] - radius
+            inside = np.nonzero(box_gap <= 0)[0]
+            if (box_gap > 0).any():
+                clearance = min(clearance, float(box_gap[box_gap > 0].min()))
+            if len(inside):
+                g = gaps(inside, self._lvl_comp)
+                close = g <= 0
+                r, cc = np.nonzero(close)
+                rows_all.append(inside[r])
+                cols_all.append(self._lvl_comp[cc])
+                if (~close).any():
+                    clearance = min(clearance, float(g[~close].min()))
+        if rows_all:
+            rows, cols = np.concatenate(rows_all), np.concatenate(cols_all)
+            if len(rows):
+                keys = np.unique(owner[rows] * 100000 + self._env_active[cols])
+                candidates = [(int(k // 100000), int(k % 100000)) for k in keys]
+        if len(self._self_starts):
+            all_c = np.concatenate([centres, self._fixed_c])
+            d = np.linalg.norm(all_c[self._self_i] - all_c[self._self_j], axis=1)
+            g = d - self._all_r[self._self_i] - self._all_r[self._self_j]
+            per_pair = np.minimum.reduceat(g, self._self_starts)
+            hit = per_pair <= 0
+            candidates += [self._self_pairs_active[k] for k in np.nonzero(hit)[0]]
+            if (~hit).any():
+                clearance = min(clearance, float(per_pair[~hit].min()) / 2)  # both ends move
+        if not candidates:
+            return clearance, []
+        model, data, gm, gd = self.arm.model, self.arm.data, self.geom_model, self.geom_data
+        pin.updateGeometryPlacements(model, data, gm, gd, q)
+        found: list[Contact] = []
+        for a, b in candidates:
+            idx = int(self._pair_index[a, b])
+            if idx >= 0 and pin.computeCollision(gm, gd, idx):
+                found.append(Contact(self._names[a], self._names[b]))
+                if first:
+                    break
+        return (0.0 if found else min(clearance, 0.0) if candidates else clearance), found
+
+    def collisions(self, q: np.ndarray, *, first: bool = True) -> list[Contact]:
+        """Colliding pairs at joint values ``q`` (rad); only the first when ``first``."""
+        return self.probe(q, first=first)[1]
+
+    def held_pose_build(self, q: np.ndarray, holding: tuple[str, np.ndarray]) -> np.ndarray:
+        """The held part's frame in the build frame at joint values ``q`` (4x4)."""
+        tool = self.arm.fk(q)
+        base = pose_to_matrix(self.cell.base_pose)
+        return base @ tool @ self.tool_tcp @ holding[1]
+
+
+def holding_transform(kind: str, library: ComponentLibrary, yaw_index: int) -> np.ndarray:
+    """The part in the TCP frame when grasped with quarter turn ``yaw_index`` (4x4)."""
+    return np.linalg.inv(grasp_offset(kind, library, yaw_index))

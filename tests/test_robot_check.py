@@ -1,0 +1,167 @@
+"""check_plan: reachability, collisions, the checked motion and its timing."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from robot_plans import block_plan
+
+import t2a
+from t2a.models import AssemblyPlan, Cell, Component
+from t2a.robot import UR20, pose_to_matrix
+from t2a.robot.check import check_plan
+from t2a.robot.gripper import grasp_offset
+from t2a.robot.report import STEPS, FeasibilityReport
+
+
+@pytest.fixture(scope="module")
+def small_plan() -> AssemblyPlan:
+    return block_plan(2, 2, 2, side_panel=True, top_panels=True)
+
+
+@pytest.fixture(scope="module")
+def report(small_plan) -> FeasibilityReport:
+    return check_plan(small_plan)
+
+
+def test_a_small_block_with_panels_passes(report, small_plan):
+    assert report.ok, report.summary()
+    assert len(report.components) == len(small_plan.components)
+    for c in report.components:
+        assert [s.step for s in c.steps] == list(STEPS)
+        assert c.cycle_time > 0
+    assert report.total_time == pytest.approx(
+        sum(c.cycle_time for c in report.components) + sum(s.duration for s in report.final)
+    )
+    assert "pass" in report.summary()
+
+
+def test_is_exported_lazily():
+    assert t2a.check_plan is check_plan
+    assert t2a.FeasibilityReport is FeasibilityReport
+
+
+def test_place_step_puts_the_part_on_its_target(report, small_plan):
+    """The TCP at 'place', through the grasp, puts the component frame on its pose."""
+    arm = UR20()
+    cell = small_plan.cell
+    base = pose_to_matrix(cell.base_pose)
+    tcp = pose_to_matrix(cell.gripper.tcp)
+    for check, comp in zip(report.components, small_plan.components):
+        place = next(s for s in check.steps if s.step == "place")
+        tcp_build = base @ arm.fk(place.q) @ tcp
+        part = tcp_build @ np.linalg.inv(grasp_offset(comp.kind, small_plan.library, 0))
+        np.testing.assert_allclose(part[:3, 3], comp.pose[:3], atol=1e-6)
+        # the part's normal (z) agrees; its yaw may differ by the symmetry's quarter turns
+        np.testing.assert_allclose(part[:3, 2], pose_to_matrix(comp.pose)[:3, 2], atol=1e-6)
+
+
+def test_panel_on_a_vertical_face_is_approached_horizontally(report, small_plan):
+    i = next(k for k, c in enumerate(small_plan.components) if c.face == "+y")
+    check = report.components[i]
+    pre = next(s for s in check.steps if s.step == "pre_place")
+    place = next(s for s in check.steps if s.step == "place")
+    base = pose_to_matrix(small_plan.cell.base_pose)
+    p_pre = (base @ pose_to_matrix(pre.tcp))[:3, 3]
+    p_place = (base @ pose_to_matrix(place.tcp))[:3, 3]
+    move = p_place - p_pre
+    np.testing.assert_allclose(move, [0, -small_plan.cell.safe_height, 0], atol=1e-9)
+    tcp_z = (base @ pose_to_matrix(place.tcp))[:3, 2]
+    np.testing.assert_allclose(tcp_z, [0, -1, 0], atol=1e-9)  # TCP z = -panel normal
+
+
+def test_motion_stays_within_the_joint_limits(report):
+    arm = UR20()
+    tl = report.timeline(dt=0.01)
+    assert np.all(tl.q >= arm.lower - 1e-9) and np.all(tl.q <= arm.upper + 1e-9)
+    dq = np.abs(np.diff(tl.q, axis=0)) / np.maximum(np.diff(tl.t), 1e-9)[:, None]
+    moving = np.diff(tl.t) > 1e-6
+    assert np.all(dq[moving] <= arm.velocity * 1.02)
+    assert tl.t[-1] == pytest.approx(report.total_time, rel=1e-6)
+    assert [e[1] for e in tl.events[:2]] == ["close", "open"]
+    # consecutive segments join where the previous one ended
+    segs = list(report.segments())
+    for a, b in zip(segs, segs[1:]):
+        np.testing.assert_allclose(a.path[-1], b.path[0], atol=1e-9)
+
+
+def test_five_centimetre_cubes_pass():
+    rep = check_plan(block_plan(2, 2, 2, edge=0.05, side_panel=True))
+    assert rep.ok, rep.summary()
+
+
+def test_side_panel_too_low_for_the_wrist_is_reported():
+    """A 5 cm side panel on the bottom layer: the 10 cm wrist would hit the plate."""
+    rep = check_plan(block_plan(1, 1, 1, edge=0.05, side_panel=True, top_panels=False))
+    ((index, step),) = rep.failures()
+    assert index == 1 and "plate" in step.reason
+
+
+def test_report_round_trips_through_json(report):
+    again = FeasibilityReport.model_validate_json(report.model_dump_json())
+    assert again == report
+
+
+def test_out_of_reach_component_is_named_with_pose_and_reason():
+    plan = block_plan(1, 1, 1, top_panels=False)
+    far = Component(
+        kind="structural",
+        t=0,
+        s=0,
+        pose=[2.6, 0, 0.05, 0, 0, 0],
+        approach=[0, 0, -1],
+        voxel=(9, 0, 0),
+    )
+    plan = plan.model_copy(update={"components": (*plan.components, far)})
+    rep = check_plan(plan)
+    assert not rep.ok
+    ((index, step),) = rep.failures()
+    assert index == 1 and step.step == "pre_place" and not step.reachable
+    assert "no joint solution" in step.reason
+    with pytest.raises(t2a.FeasibilityError, match=r"component 1 \(structural at 2.600"):
+        rep.raise_if_infeasible()
+
+
+def test_source_out_of_reach_fails_every_cube():
+    cell = Cell(s0_pose=[3.0, 0.0, 0.05, 0, 0, 0])
+    rep = check_plan(block_plan(2, 1, 1, top_panels=False, cell=cell))
+    assert [s.step for _, s in rep.failures()] == ["above_pick", "above_pick"]
+
+
+def test_overlapping_component_is_a_collision():
+    plan = block_plan(1, 1, 1, top_panels=False)
+    twin = plan.components[0].model_copy(update={"voxel": (0, 0, 1)})
+    rep = check_plan(plan.model_copy(update={"components": (*plan.components, twin)}))
+    ((index, step),) = rep.failures()
+    assert index == 1 and step.reachable and not step.collision_free
+    assert "collision" in step.reason and "component 0" in step.reason
+
+
+def test_cube_from_the_panel_source_is_refused():
+    plan = block_plan(1, 1, 1, top_panels=False)
+    bad = plan.components[0].model_copy(update={"s": 1})
+    with pytest.raises(t2a.FeasibilityError, match="S0"):
+        check_plan(plan.model_copy(update={"components": (bad,)}))
+
+
+def test_empty_panel_stack_is_reported():
+    cell = Cell(s1_count=1)
+    rep = check_plan(block_plan(1, 1, 1, top_panels=True, side_panel=True, cell=cell))
+    fails = rep.failures()
+    assert len(fails) == 1 and "stack is empty" in fails[0][1].reason
+
+
+def test_home_outside_the_limits_is_an_error():
+    cell = Cell(home_q=[0, 0, 4.0, 0, 0, 0])
+    with pytest.raises(t2a.FeasibilityError, match="home"):
+        check_plan(block_plan(1, 1, 1, top_panels=False, cell=cell))
+
+
+def test_speed_scales_the_build_time():
+    plan = block_plan(1, 1, 1, top_panels=False)
+    slow = check_plan(plan, speed=0.25).total_time
+    fast = check_plan(plan, speed=1.0).total_time
+    assert fast < slow
+    assert math.isfinite(fast)
