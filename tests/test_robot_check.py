@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
 import pytest
-from robot_plans import block_plan
 
 import t2a
+from robot_plans import block_plan
 from t2a.models import AssemblyPlan, Cell, Component
 from t2a.robot import UR20, pose_to_matrix
 from t2a.robot.check import check_plan
@@ -83,7 +84,7 @@ def test_motion_stays_within_the_joint_limits(report):
     assert [e[1] for e in tl.events[:2]] == ["close", "open"]
     # consecutive segments join where the previous one ended
     segs = list(report.segments())
-    for a, b in zip(segs, segs[1:]):
+    for a, b in itertools.pairwise(segs):
         np.testing.assert_allclose(a.path[-1], b.path[0], atol=1e-9)
 
 
