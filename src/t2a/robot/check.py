@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from typing import Literal
 
 import numpy as np
 import pinocchio as pin
@@ -409,7 +410,7 @@ class _Checker:
 
     def _seg(
         self,
-        kind: str,
+        kind: Literal["transit", "line"],
         step: Step,
         i: int,
         holding: bool,
@@ -424,7 +425,7 @@ class _Checker:
             lim = self.limits.model_copy(update={"linear_speed": max(speed, 1e-3)})
             duration = line_duration(length, lim)
         return Segment(
-            kind=kind,  # type: ignore[arg-type]
+            kind=kind,
             step=step,
             component=i,
             holding=holding,

@@ -299,15 +299,20 @@ class CollisionScene:
         # self pairs as flat sphere-index pairs into [moving spheres, fixed spheres]
         owner = self._sphere_owner
         n_moving = len(owner)
-        fixed_c, fixed_r, fixed_at = [], [], {}
-        ia_all, ib_all, starts, pairs = [], [], [], []
+        fixed_c: list[np.ndarray] = []
+        fixed_r: list[np.ndarray] = []
+        fixed_at: dict[int, np.ndarray] = {}
+        ia_all: list[np.ndarray] = []
+        ib_all: list[np.ndarray] = []
+        starts: list[int] = []
+        pairs: list[tuple[int, int]] = []
         for a, b in self._self_active:
             ia = np.nonzero(owner == a)[0]
             if self._joint_of[b] == 0:
                 if b not in fixed_at:
                     c, rad = self._local_spheres[b]
                     m = gm.geometryObjects[b].placement.homogeneous
-                    at = n_moving + sum(len(x) for x in fixed_r)
+                    at = n_moving + int(sum(len(x) for x in fixed_r))
                     fixed_at[b] = np.arange(at, at + len(rad))
                     fixed_c.append(c @ m[:3, :3].T + m[:3, 3])
                     fixed_r.append(rad)
@@ -317,7 +322,7 @@ class CollisionScene:
             if not len(ia) or not len(ib):
                 continue
             ii, jj = np.meshgrid(ia, ib, indexing="ij")
-            starts.append(sum(len(x) for x in ia_all))
+            starts.append(int(sum(len(x) for x in ia_all)))
             ia_all.append(ii.ravel())
             ib_all.append(jj.ravel())
             pairs.append((a, b))

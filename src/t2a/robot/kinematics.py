@@ -250,8 +250,8 @@ class URArm:
         pose = np.asarray(pose, dtype=float)
         goal = self.world_base * pin.SE3(pose)
         found: list[np.ndarray] = []
-        for q in self._branches(goal, pose, tol, 20):
-            q = self._into_limits(q, np.zeros(6))
+        for raw in self._branches(goal, pose, tol, 20):
+            q = self._into_limits(raw, np.zeros(6))
             if q is None:
                 continue
             if all(np.abs((q - f + math.pi) % _TWO_PI - math.pi).max() > 1e-6 for f in found):

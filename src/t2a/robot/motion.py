@@ -17,7 +17,7 @@ segment, each from rest to rest. Times in seconds, angles in radians.
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Any
 
 import numpy as np
 from pydantic import Field
@@ -74,7 +74,7 @@ def motion_limits(
     )
 
 
-def _calculate(dofs: int, start, target, vel, acc, jerk) -> Trajectory:  # type: ignore[no-untyped-def]
+def _calculate(dofs: int, start: Any, target: Any, vel: Any, acc: Any, jerk: Any) -> Trajectory:
     otg = Ruckig(dofs)
     inp = InputParameter(dofs)
     inp.current_position = list(map(float, start))
