@@ -10,6 +10,7 @@ object's width, y along its depth (front is -y), origin under its centre.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
@@ -179,10 +180,8 @@ class PartsBuilder:
         length = float(np.linalg.norm(axis))
         if length <= 0:
             return
-        vertices, faces = _revolve(
-            np.array([(0.0, 0.0), (radius, 0.0), (radius, length), (0.0, length)]),
-            max(8, self.sections // 2),
-        )
+        unit_v, faces = _unit_rod(max(8, self.sections // 2))
+        vertices = unit_v * np.array([radius, radius, length])
         rot = _rotation_z_to(axis / length)
         self.add(part, vertices @ rot.T + a, faces)
 
@@ -208,6 +207,15 @@ class PartsBuilder:
             units="m",
             source=source,
         )
+
+
+@functools.lru_cache(maxsize=16)
+def _unit_rod(sections: int) -> tuple[np.ndarray, np.ndarray]:
+    """A closed cylinder of radius 1 from z = 0 to z = 1 (read-only arrays)."""
+    vertices, faces = _revolve(np.array([(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]), sections)
+    vertices.setflags(write=False)
+    faces.setflags(write=False)
+    return vertices, faces
 
 
 def _rotation_z_to(direction: np.ndarray) -> np.ndarray:
