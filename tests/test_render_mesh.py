@@ -168,3 +168,28 @@ def test_anchors_always_lie_on_their_own_visible_region(occ, size):
             if p.text_box is not None and p.placement == "inside":
                 x0, y0, x1, y1 = p.text_box
                 assert 0 <= x0 < x1 <= size and 0 <= y0 < y1 <= size
+
+
+def test_touching_box_faces_are_left_out_and_the_picture_stays_whole():
+    from t2a.render.scene import shared_faces
+
+    lo = np.array([[0.0, 0.0, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, 0.1]])
+    hi = lo + 0.1
+    hidden = shared_faces(lo, hi).reshape(3, 6)
+    # +x of box 0 meets -x of box 1; +z of box 0 meets -z of box 2.
+    assert hidden.sum() == 4
+    assert hidden[0, 0] and hidden[1, 1] and hidden[0, 4] and hidden[2, 5]
+    # A flat panel lying on a cube hides nothing of it.
+    flat = shared_faces(np.array([[0, 0, 0], [0, 0, 0.1]]), np.array([[0.1] * 3, [0.1, 0.1, 0.1]]))
+    assert not flat.any()
+    # A solid block of cubes covers the same pixels as one big box.
+    idx = np.argwhere(np.ones((4, 4, 4), dtype=bool))
+    cubes = png_image(
+        t2a.render_boxes(idx * 0.1, idx * 0.1 + 0.1, np.full((64, 3), 180, np.uint8), size=128)
+    )
+    block = png_image(
+        t2a.render_boxes(
+            np.zeros((1, 3)), np.full((1, 3), 0.4), np.full((1, 3), 180, np.uint8), size=128
+        )
+    )
+    assert ((cubes != 255).any(axis=-1) == (block != 255).any(axis=-1)).mean() > 0.999

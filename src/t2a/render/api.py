@@ -25,7 +25,7 @@ from t2a.render.labels import (
     region_anchors,
 )
 from t2a.render.raster import rasterize
-from t2a.render.scene import FaceScene, box_quads, face_scene
+from t2a.render.scene import FaceScene, box_quads, face_scene, shared_faces
 from t2a.render.shading import (
     boundaries,
     composite,
@@ -102,6 +102,9 @@ def _region_buffer(scene: FaceScene, camera: Camera) -> tuple[np.ndarray, np.nda
 def _label_view(scene: FaceScene, camera: Camera, texts: dict[int, str], sizes: list[int]) -> _View:
     face, region = _region_buffer(scene, camera)
     shades = shade(NORMALS[scene.direction], camera)
+    # Unreachable faces stay light whichever way they face: muted, not dark.
+    muted = scene.labels[scene.region] <= 0
+    shades[muted] = 0.88 + 0.12 * shades[muted]
     colors = label_color(scene.labels)[scene.region] * shades[:, None]
     lines = []
     face_px = float(np.linalg.norm(scene.corners[0, 1] - scene.corners[0, 0])) * camera.scale
@@ -421,7 +424,8 @@ def render_boxes(
         raise RenderError("no boxes to draw (none given, or all fully transparent)")
     corners, direction = box_quads(lo, hi)
     camera = fit_camera(view, corners.reshape(-1, 3), size, margin=margin).scaled(ss)
-    front = np.flatnonzero(NORMALS[direction] @ camera.direction > _FACING)
+    facing = NORMALS[direction] @ camera.direction > _FACING
+    front = np.flatnonzero(facing & ~shared_faces(lo, hi))
     xy, depth = camera.project(corners[front])
     ids = rasterize(xy, depth, camera.width, camera.height).ids
     face_rgb = rgb[front // 6] * shade(NORMALS[direction[front]], camera)[:, None]

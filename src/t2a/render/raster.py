@@ -1,8 +1,9 @@
 """A vectorized z-buffer rasterizer for convex polygons (triangles, quads).
 
-Every polygon is split into the pixels of its screen bounding box, the pixel
-centres are tested against the polygon's edges and its depth plane in whole
-numpy arrays, and the nearest fragment per pixel wins through one
+Every polygon is cut into pixel rows; each row's covered run of pixel
+centres comes from the polygon's edge equations, its depths from the
+polygon's depth plane, all in whole numpy arrays; the nearest fragment per
+pixel wins through one
 ``np.maximum.at`` over keys that pack the quantized depth above the polygon
 id. The result is an exact ID buffer: a pixel shows the polygon nearest to
 the viewer at that pixel's centre, nothing else.
@@ -20,9 +21,6 @@ __all__ = ["Buffers", "rasterize"]
 
 #: Fragments handled per batch; bounds the temporary memory (about 100 bytes each).
 CHUNK = 1 << 20
-
-#: Polygons whose pixel box is larger than this are drawn by exact row spans.
-SPAN_AREA = 1024
 
 #: Tolerance of the edge test, pixels: edge pixels belong to both neighbours, so
 #: adjacent polygons leave no cracks.
@@ -179,29 +177,14 @@ def rasterize(
     keys = np.zeros(height * width, dtype=np.int64)
     bw, bh = bw[keep], bh[keep]
 
-    # Big polygons: exact row spans. Small ones: a broadcast grid over their box,
-    # polygons with similar boxes sharing one grid shape.
-    big = np.flatnonzero(bw * bh > SPAN_AREA)
-    if len(big):
-        ends = np.cumsum(bw[big] * bh[big])
-        first = 0
-        while first < len(big):
-            base = ends[first - 1] if first else 0
-            last = max(first + 1, int(np.searchsorted(ends, base + chunk, side="right")))
-            _draw_spans(polys, big[first:last], keys)
-            first = last
-    small = np.flatnonzero(bw * bh <= SPAN_AREA)
-    if len(small):
-        cw, ch = _size_class(bw[small]), _size_class(bh[small])
-        order = np.lexsort((cw, ch))
-        cw, ch, members_all = cw[order], ch[order], small[order]
-        starts = np.flatnonzero(np.r_[True, (cw[1:] != cw[:-1]) | (ch[1:] != ch[:-1])])
-        stops = np.r_[starts[1:], len(order)]
-        for first, last in zip(starts.tolist(), stops.tolist()):
-            gw, gh = int(cw[first]), int(ch[first])
-            step = max(1, chunk // (gw * gh))
-            for s0 in range(first, last, step):
-                _draw_grid(polys, members_all[s0 : min(last, s0 + step)], gw, gh, keys)
+    # Row spans: each row's covered run of pixels from the edge equations.
+    ends = np.cumsum(bw * bh)
+    first = 0
+    while first < len(ends):
+        base = ends[first - 1] if first else 0
+        last = max(first + 1, int(np.searchsorted(ends, base + chunk, side="right")))
+        _draw_spans(polys, np.arange(first, last), keys)
+        first = last
 
     hit = keys > 0
     poly = (keys & ((1 << id_bits) - 1)) - 1
@@ -236,51 +219,6 @@ class _Polys:
     width: int
     height: int
 
-    def merge(
-        self,
-        keys: np.ndarray,
-        members: np.ndarray,
-        px: np.ndarray,
-        py: np.ndarray,
-        cx: np.ndarray,
-        cy: np.ndarray,
-    ) -> None:
-        """Fold fragments (pixel ``px, py`` of polygon ``members``) into ``keys``."""
-        z = self.pa[members] * cx + self.pb[members] * cy + self.pc[members]
-        z -= self.zmin
-        z *= self.scale
-        np.clip(z, 0.0, self.levels, out=z)
-        key = (z.astype(np.int64) << self.id_bits) | self.tag[members]
-        np.maximum.at(keys, py * self.width + px, key)
-
-
-def _size_class(n: np.ndarray) -> np.ndarray:
-    """Round box sides up to a few classes (exact to 16, then steps of about 12%)."""
-    n = np.asarray(n, dtype=np.int64)
-    big = n > 16
-    out = n.copy()
-    if big.any():
-        k = np.ceil(np.log(n[big] / 16.0) / np.log(1.125) - 1e-9)
-        out[big] = np.maximum(n[big], np.ceil(16.0 * 1.125**k).astype(np.int64))
-    return out
-
-
-def _draw_grid(polys: _Polys, members: np.ndarray, gw: int, gh: int, keys: np.ndarray) -> None:
-    """Test a (m, gh, gw) grid of pixel centres against m polygons' edges."""
-    px = polys.x0[members][:, None, None] + np.arange(gw)[None, None, :]
-    py = polys.y0[members][:, None, None] + np.arange(gh)[None, :, None]
-    cx = px + 0.5
-    cy = py + 0.5
-    inside = (px <= polys.x1[members][:, None, None]) & (py <= polys.y1[members][:, None, None])
-    for e in range(polys.A.shape[0]):
-        a = polys.A[e, members][:, None, None]
-        b = polys.B[e, members][:, None, None]
-        c = polys.C[e, members][:, None, None]
-        inside &= a * cx + b * cy + c >= -EDGE_EPS
-    g, r, q = np.nonzero(inside)
-    fx, fy = px[g, 0, q], py[g, r, 0]
-    polys.merge(keys, members[g], fx, fy, fx + 0.5, fy + 0.5)
-
 
 def _draw_spans(polys: _Polys, members: np.ndarray, keys: np.ndarray) -> None:
     """Rasterize polygons row by row: each row's covered span from the edge equations."""
@@ -306,9 +244,15 @@ def _draw_spans(polys: _Polys, members: np.ndarray, keys: np.ndarray) -> None:
     length = np.where(alive, np.maximum(stop - start + 1, 0), 0).astype(np.int64)
     keep = length > 0
     poly, py, start, length = poly[keep], py[keep], start[keep].astype(np.int64), length[keep]
-    frag_row = np.repeat(np.arange(len(poly)), length)
-    px = start[frag_row] + (
-        np.arange(int(length.sum())) - np.repeat(np.cumsum(length) - length, length)
+    # Per row: first pixel, depth there, depth step per pixel, polygon tag.
+    pa = polys.pa[poly] * polys.scale
+    z0 = polys.pa[poly] * (start + 0.5) + polys.pb[poly] * (py + 0.5) + polys.pc[poly] - polys.zmin
+    z0 *= polys.scale
+    local = np.arange(int(length.sum()), dtype=np.int64) - np.repeat(
+        np.cumsum(length) - length, length
     )
-    fy = py[frag_row]
-    polys.merge(keys, poly[frag_row], px, fy, px + 0.5, fy + 0.5)
+    pix = np.repeat(py * polys.width + start, length) + local
+    z = np.repeat(z0, length) + np.repeat(pa, length) * local
+    np.clip(z, 0.0, polys.levels, out=z)
+    key = (z.astype(np.int64) << polys.id_bits) | np.repeat(polys.tag[poly], length)
+    np.maximum.at(keys, pix, key)

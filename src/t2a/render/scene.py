@@ -14,7 +14,7 @@ import numpy as np
 from t2a.models import LabeledFaces
 from t2a.models.directions import DIRECTIONS, NORMALS
 
-__all__ = ["FaceScene", "box_quads", "face_scene", "square_corners"]
+__all__ = ["FaceScene", "box_quads", "face_scene", "shared_faces", "square_corners"]
 
 # For each direction index: the two in-plane axes; corners go round the square
 # as (-,-), (+,-), (+,+), (-,+) in those axes.
@@ -105,3 +105,46 @@ def box_quads(boxes_min: np.ndarray, boxes_max: np.ndarray) -> tuple[np.ndarray,
         corners[sel, :, u] += _SIGNS[None, :, 0] * half[box[sel], u][:, None]
         corners[sel, :, v] += _SIGNS[None, :, 1] * half[box[sel], v][:, None]
     return corners, direction
+
+
+def shared_faces(boxes_min: np.ndarray, boxes_max: np.ndarray) -> np.ndarray:
+    """Which box faces are covered exactly by an opposite face of another box.
+
+    Two boxes that touch face to face (neighbouring cubes) hide both of those
+    faces from every view; leaving them out saves the rasterizer most of the
+    work for solid stacks of cubes.
+
+    Args:
+        boxes_min: (n, 3) minimum corners, metres.
+        boxes_max: (n, 3) maximum corners.
+
+    Returns:
+        (6n,) bool in `box_quads` order: True for a hidden shared face.
+    """
+    lo = np.asarray(boxes_min, dtype=float)
+    hi = np.asarray(boxes_max, dtype=float)
+    n = len(lo)
+    if n < 2:
+        return np.zeros(6 * n, dtype=bool)
+    span = float(np.max(hi.max(axis=0) - lo.min(axis=0))) or 1.0
+    tol = span * 1e-9
+    q_lo = np.rint((lo - lo.min(axis=0)) / tol).astype(np.int64)
+    q_hi = np.rint((hi - lo.min(axis=0)) / tol).astype(np.int64)
+    direction = np.tile(np.arange(6), n)
+    box = np.repeat(np.arange(n), 6)
+    axis = direction // 2
+    positive = direction % 2 == 0
+    plane = np.where(positive, q_hi[box, axis], q_lo[box, axis])
+    u = (axis + 1) % 3
+    v = (axis + 2) % 3
+    key = np.stack([axis, plane, q_lo[box, u], q_hi[box, u], q_lo[box, v], q_hi[box, v]], axis=1)
+    # Faces of boxes flat along their own axis would match themselves: keep them.
+    flat = q_lo[box, axis] == q_hi[box, axis]
+    order = np.lexsort(key.T[::-1])
+    sorted_key = key[order]
+    starts = np.r_[True, (sorted_key[1:] != sorted_key[:-1]).any(axis=1)]
+    group = np.empty(len(key), dtype=np.int64)
+    group[order] = np.cumsum(starts) - 1
+    pos = np.bincount(group[positive & ~flat], minlength=group.max() + 1)
+    neg = np.bincount(group[~positive & ~flat], minlength=group.max() + 1)
+    return ~flat & (pos[group] > 0) & (neg[group] > 0)
