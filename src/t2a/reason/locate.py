@@ -120,7 +120,7 @@ class Locator:
         if r_top < r_thin + d.pitch:
             return None
         k = int(np.flatnonzero(upper & (r == r_top))[0])
-        wide = r >= max(0.6 * r_top, r_thin + d.pitch)
+        wide = r >= max(0.5 * r_top, r_thin + 0.5 * d.pitch)
         lo = hi = k
         while lo > 0 and wide[lo - 1]:
             lo -= 1
@@ -307,7 +307,7 @@ def _shade(loc: Locator) -> Located:
     if layers is None:
         return Located((), "nothing wide sits on top of a thin stem")
     lo, hi, r_top = layers
-    inside = (d.layers[:, 0] >= lo) & (d.layers[:, 1] <= hi)
+    inside = (d.layers[:, 0] >= lo) & (d.layers[:, 0] <= hi)
     pool = d.vertical & d.labeled & inside & (d.outward >= 0.3) & (d.radial >= 0.5 * r_top)
     z0, z1 = d.layer_z[lo] - 0.5 * d.pitch, d.layer_z[hi] + 0.5 * d.pitch
     return _found(
