@@ -105,6 +105,9 @@ def test_optional_parts_follow_the_prompt():
     assert "backrest" in build_mesh("a garden bench").part_names
     assert "shelf" in build_mesh("a coffee table with a lower shelf").part_names
     for seed in range(4):
+        assert "shelf" in build_mesh("a two-tier side table", seed=seed).part_names
+        assert "shelf" in build_mesh("a pedestal table with a shelf", seed=seed).part_names
+    for seed in range(4):
         legs = build_mesh("a three legged stool", seed=seed)
         leg = legs.part_names.index("leg")
         pieces = trimesh.Trimesh(legs.vertices, legs.faces[legs.face_part == leg]).split(

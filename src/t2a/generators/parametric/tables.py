@@ -91,14 +91,19 @@ def _legs_and_apron(
         b.centered_box("leg", (x, y, under / 2), (leg, leg, under))
 
 
-def _pedestal(b: PartsBuilder, rng: np.random.Generator, w: float, under: float) -> None:
-    """One central column ("leg") on a round foot ("base")."""
+def _pedestal(
+    b: PartsBuilder, rng: np.random.Generator, w: float, under: float, shelf: bool = False
+) -> None:
+    """One central column ("leg") on a round foot ("base"), with a round shelf if asked."""
     base_r = max(0.15, w / 2 * uniform(rng, 0.55, 0.7))
     base_t = uniform(rng, 0.03, 0.05)
     b.frustum("base", base_r, base_r * 0.85, 0.0, base_t)
     col = uniform(rng, 0.045, 0.07)
     b.cylinder("leg", col, base_t, under)
     b.cylinder("apron", min(w / 2 * 0.5, col * 2.5), under - 0.03, under)
+    if shelf:
+        z = max(base_t + 0.05, under * uniform(rng, 0.3, 0.4))
+        b.cylinder("shelf", max(base_r, w / 2 * 0.7), z, z + 0.02)
 
 
 def _table(request: Request, rng: np.random.Generator, b: PartsBuilder, variant: str) -> None:
@@ -111,17 +116,17 @@ def _table(request: Request, rng: np.random.Generator, b: PartsBuilder, variant:
     t = uniform(rng, 0.03, 0.045)
     _top(b, shape, w, d, h, t)
     under = h - t
+    shelf = request.feature("shelf")
+    if shelf is None and request.counts.get("tiers", 1) >= 2:
+        shelf = True  # "a two-tier coffee table": a top and a lower shelf
+    lower_shelf = bool(shelf) or (shelf is None and variant == "coffee" and rng.random() < 0.4)
     n_legs = request.counts.get("legs")
     want_pedestal = request.feature("pedestal")
-    pedestal = (
-        n_legs == 1
-        or bool(want_pedestal)
-        or (want_pedestal is None and n_legs is None and shape == "round" and rng.random() < 0.5)
-    )
-    shelf = request.feature("shelf")
-    lower_shelf = bool(shelf) or (shelf is None and variant == "coffee" and rng.random() < 0.4)
+    pedestal = n_legs == 1 or bool(want_pedestal)
+    if want_pedestal is None and n_legs is None and shape == "round" and not lower_shelf:
+        pedestal = rng.random() < 0.5
     if pedestal:
-        _pedestal(b, rng, w, under)
+        _pedestal(b, rng, w, under, lower_shelf)
     else:
         _legs_and_apron(b, rng, request, shape, w, d, under, lower_shelf)
 
