@@ -253,6 +253,10 @@ def test_http_generator_sends_a_token(server, monkeypatch):
     monkeypatch.setenv("T2A_HTTP_TOKEN", "tok-123")
     t2a.generate("a lamp", generator="http", url=server.url + "/generate")
     assert server.requests[0]["auth"] == "Bearer tok-123"
+    server.mode = "link"  # a link on the same server gets the token too
+    t2a.generate("a lamp", generator="http", url=server.url + "/generate")
+    assert server.requests[-1]["path"] == "/files/model.glb"
+    assert server.requests[-1]["auth"] == "Bearer tok-123"
 
 
 def test_http_generator_server_error(server):

@@ -82,7 +82,7 @@ class HttpGenerator(Generator):
             "POST", url, service=service, headers=headers, body=body, timeout=opts.timeout
         )
         if answer.content_type == "application/json" or answer.body[:1] in (b"{", b"["):
-            answer = self._follow(answer, url, service, opts.timeout)
+            answer = self._follow(answer, url, service, opts.timeout, headers)
         file_type = self._file_type(answer)
         try:
             return mesh_from_bytes(
@@ -92,7 +92,10 @@ class HttpGenerator(Generator):
             raise GeneratorError(f"{service} did not return a usable mesh: {exc}") from exc
 
     @staticmethod
-    def _follow(answer: Response, url: str, service: str, timeout: float) -> Response:
+    def _follow(
+        answer: Response, url: str, service: str, timeout: float, headers: dict[str, str]
+    ) -> Response:
+        """Fetch the mesh a JSON answer links to (the token goes only to the same server)."""
         data = answer.json(service, url)
         if isinstance(data, dict) and data.get("error"):
             raise GeneratorError(f"{service} could not make the mesh: {data['error']}")
@@ -102,7 +105,11 @@ class HttpGenerator(Generator):
                 f"{service} answered JSON without a mesh: expected a GLB body or "
                 f'{{"url": ...}}, got {str(data)[:200]!r}'
             )
-        return fetch("GET", urllib.parse.urljoin(url, link), service=service, timeout=timeout)
+        target = urllib.parse.urljoin(url, link)
+        same_server = urllib.parse.urlsplit(target).netloc == urllib.parse.urlsplit(url).netloc
+        return fetch(
+            "GET", target, service=service, timeout=timeout, headers=headers if same_server else {}
+        )
 
     @staticmethod
     def _file_type(answer: Response) -> str:
