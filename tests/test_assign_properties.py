@@ -75,6 +75,7 @@ def test_descriptors_are_bounded(occ):
     assert np.all((d.exposed >= 0) & (d.exposed <= 1))
     assert np.all(np.abs(d.outward) <= 1 + 1e-9)
     assert np.all(d.width >= 1)
+    assert np.all((d.fill > 0) & (d.fill <= 1))
     sizes = np.array([len(r.faces) for r in faces.regions])
     assert np.all(d.width**2 <= sizes)
     for j in d.mirror_x:

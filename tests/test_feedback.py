@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import warnings
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -228,3 +230,38 @@ def test_paraphrases_on_other_objects(name, prompt, text, parts):
     grid, faces, a = _design(name, prompt)
     b = _revise(a, text, faces, grid)
     assert parts_of(faces, b.labels) == parts
+
+
+@pytest.mark.parametrize(
+    ("prompt", "text", "parts", "mixed"),
+    [
+        ("Make me a chair", "I want panels on the seat", {"seat"}, set()),
+        ("Make me a chair", "no panels on the backrest", {"seat"}, set()),
+        ("Assemble a lamp", "Put panels on the lampshade", {"shade"}, set()),
+        ("Assemble a lamp", "also the base", {"shade", "base"}, {"pole"}),
+        ("Build a shelf with three tiers", "only the bottom two tiers", {"shelf"}, set()),
+        ("A wide bowl", "Panels only for the bottom", {"bottom"}, {"wall"}),
+        ("a trash can", "remove all panels", set(), set()),
+    ],
+)
+def test_paper_requests_on_parametric_objects(prompt, text, parts, mixed):
+    """``mixed``: parts that may share a region with a wanted part (never alone)."""
+    generate = getattr(t2a, "generate", None)
+    if generate is None:
+        pytest.skip("t2a.generate unavailable")
+    mesh = t2a.normalize(generate(prompt))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", t2a.T2AWarning)
+        grid = t2a.voxelize(mesh, 0.05)
+        faces = t2a.label_faces(grid)
+    a = t2a.assign(prompt, faces, grid=grid)
+    b = _revise(a, text, faces, grid)
+    regions = [faces.region(label) for label in b.labels]
+    touched = {p for r in regions for p in r.parts}
+    assert parts <= touched <= parts | mixed
+    assert all(set(r.parts) & parts for r in regions)
+    if text.startswith("only the bottom two"):
+        assert len(b.labels) == 2
+        assert max(r.centroid[2] for r in regions) < max(
+            faces.region(label).centroid[2] for label in a.labels
+        )

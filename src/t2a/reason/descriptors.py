@@ -44,6 +44,8 @@ class Descriptors:
             -1: faces the axis); 0 for horizontal regions.
         width: (n,) side of the largest square of faces inside the region, in cubes
             (1 for a strip or ring one cube wide).
+        fill: (n,) fraction of the region's bounding rectangle (in its plane) that its
+            faces cover: 1 for a rectangle, small for a ring or a frame.
         enclosed: (n,) for upward regions, the fraction of faces walled in on all four
             horizontal sides just above them (a floor inside walls is 1); 0 otherwise.
         exposed: (n,) fraction of faces whose straight line along the normal never
@@ -70,6 +72,7 @@ class Descriptors:
     radial: np.ndarray
     outward: np.ndarray
     width: np.ndarray
+    fill: np.ndarray
     enclosed: np.ndarray
     exposed: np.ndarray
     mirror_x: np.ndarray
@@ -258,6 +261,9 @@ def describe(faces: LabeledFaces, grid: VoxelGrid | None = None) -> Descriptors:
         blocked[sel] = ahead[f[:, 0], f[:, 1], f[:, 2]]
         width_f[sel] = _square_widths(f, dd, occ.shape)
     exposed = 1.0 - mean(blocked)
+    span = np.maximum.reduceat(idx, starts) - np.minimum.reduceat(idx, starts) + 1
+    rect = np.prod(span, axis=1) // span[np.arange(n), direction // 2]
+    fill = sizes / rect
     width = np.maximum.reduceat(width_f, starts)
     walled = np.zeros(len(idx), dtype=bool)
     up = np.flatnonzero(fdir == UP)
@@ -289,6 +295,7 @@ def describe(faces: LabeledFaces, grid: VoxelGrid | None = None) -> Descriptors:
         radial=radial,
         outward=outward,
         width=width,
+        fill=fill,
         enclosed=enclosed,
         exposed=exposed,
         mirror_x=mirror_x,

@@ -295,9 +295,12 @@ def _inner_bottom(loc: Locator) -> Located:
 
 def _rim(loc: Locator) -> Located:
     d = loc.d
-    pool = d.up & d.labeled & (d.width <= 1) & (d.z_mid >= d.height - 1.5 * d.pitch)
+    narrow = (d.width <= 2) | (d.fill <= 0.5)
+    pool = d.up & d.labeled & narrow & (d.z_mid >= d.height - 1.5 * d.pitch)
     return _found(
-        d, np.flatnonzero(pool | _lip(d)), "the narrow upward edges at the top and their outer lip"
+        d,
+        np.flatnonzero(pool | _lip(d)),
+        "the narrow upward edges and rings at the top, and their outer lip",
     )
 
 
