@@ -197,3 +197,30 @@ def test_stool_rails_join_neighbouring_legs(prompt):
     points = mesh.vertices[np.unique(mesh.faces[mesh.face_part == rail])]
     # rails run around the legs, never across the middle of the stool
     assert np.linalg.norm(points[:, :2], axis=1).min() > 0.25 * mesh.extents[0] / 2
+
+
+EXPECTED_PARTS = {
+    "an armchair": {"seat", "backrest", "armrest", "leg"},
+    "a stool": {"seat", "leg"},
+    "a park bench": {"seat", "backrest", "leg"},
+    "a dining table": {"tabletop", "leg"},
+    "a coffee table": {"tabletop"},
+    "a desk": {"tabletop"},
+    "a floor lamp": {"base", "pole", "shade"},
+    "a bookcase": {"side", "shelf", "back"},
+    "a waste bin with a lid": {"wall", "bottom", "rim", "lid"},
+    "a deep bowl": {"wall", "bottom", "rim"},
+    "a vase": {"wall", "bottom", "rim"},
+    "a crate": {"wall", "bottom"},
+}
+
+
+@pytest.mark.parametrize("prompt", sorted(EXPECTED_PARTS))
+def test_every_seed_keeps_the_parts_that_matter(prompt):
+    for seed in range(5):
+        assert EXPECTED_PARTS[prompt] <= set(build_mesh(prompt, seed=seed).part_names)
+
+
+def test_generated_meshes_round_trip_through_json():
+    mesh = build_mesh("Make me a chair")
+    assert t2a.Mesh.model_validate_json(mesh.model_dump_json()) == mesh
