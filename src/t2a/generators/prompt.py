@@ -102,6 +102,8 @@ _CATEGORY_WORDS: dict[str, tuple[str, Preset]] = {
     "pedestal table": ("table", {"features": {"pedestal": True}, "shape": "round"}),
     "bistro table": ("table", {"variant": "side", "shape": "round"}),
     "cafe table": ("table", {"variant": "side", "shape": "round"}),
+    "plant stand": ("table", {"variant": "side"}),
+    "tv stand": ("table", {"variant": "console", "adjectives": ("low",)}),
     # coffee table
     "coffee table": ("coffee table", {}),
     "cocktail table": ("coffee table", {}),
@@ -215,6 +217,7 @@ _HINTS: dict[str, tuple[str, Preset]] = {
     "reading": ("lamp", {}),
     "dining": ("table", {"variant": "dining"}),
     "waste": ("trash can", {}),
+    "footrest": ("stool", {"variant": "step"}),
 }
 
 _ONES = (
