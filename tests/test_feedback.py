@@ -265,3 +265,20 @@ def test_paper_requests_on_parametric_objects(prompt, text, parts, mixed):
         assert max(r.centroid[2] for r in regions) < max(
             faces.region(label).centroid[2] for label in a.labels
         )
+
+
+def test_levels_by_position_and_by_reference():
+    grid, faces, a = _design("shelf", "a bookcase")
+    z = {label: float(faces.region(label).centroid[2]) for label in a.labels}
+    levels = sorted(z, key=z.get)
+    but_top = _revise(a, "panels on every tier except the top one", faces, grid)
+    assert set(but_top.labels) == set(levels[:-1])
+    middle = _revise(a, "only the middle board", faces, grid)
+    assert set(middle.labels) == set(levels[1:3])  # four levels: the middle two
+
+
+@pytest.mark.parametrize("text", ["only the left side", "panels on the front", "the right one"])
+def test_left_right_and_front_are_refused_not_guessed(text):
+    grid, faces, a = _design("shelf", "a bookcase")
+    with pytest.raises(t2a.AssignmentError, match="name the labels|Name the labels"):
+        t2a.feedback(a, text, faces, grid=grid)

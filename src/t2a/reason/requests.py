@@ -41,20 +41,26 @@ Op = Literal["set", "add", "remove"]
 @dataclass(frozen=True)
 class Selection:
     """Which levels of a part: ``count`` levels from the ``end`` ("bottom" or "top"),
-    or the ``nth`` level (1-based) counted from that end."""
+    the ``nth`` level (1-based) counted from that end, or, with ``end="middle"``,
+    the middle level (the middle two of an even number)."""
 
-    end: Literal["bottom", "top"]
+    end: Literal["bottom", "top", "middle"]
     count: int = 1
     nth: int | None = None
 
     def pick(self, levels: list[tuple[int, ...]]) -> list[tuple[int, ...]]:
         """The chosen levels of levels ordered lowest first."""
+        if self.end == "middle":
+            n = len(levels)
+            return levels[(n - 1) // 2 : n // 2 + 1] if n > 2 else []
         ordered = levels if self.end == "bottom" else levels[::-1]
         if self.nth is not None:
             return ordered[self.nth - 1 : self.nth]
         return ordered[: self.count]
 
     def __str__(self) -> str:
+        if self.end == "middle":
+            return "the middle one"
         if self.nth is not None:
             return f"level {self.nth} from the {self.end}"
         return f"the {self.end} {self.count}" if self.count > 1 else f"the {self.end} one"
@@ -144,6 +150,9 @@ _ORDINALS = {
     "6th": 6,
 }
 _LOW = {"bottom", "lowest", "lower", "bottommost", "last"}
+_MIDDLE = {"middle", "center", "centre", "central", "midlevel"}
+#: Position words the reader cannot place on a voxel model (it has no front or left).
+_UNPLACEABLE = {"left", "right", "front", "leftmost", "rightmost", "lefthand", "righthand"}
 _HIGH = {"top", "highest", "upper", "topmost", "uppermost", "higher"}
 _NEGATIONS = {
     "no",
@@ -314,6 +323,13 @@ def _targets(words: list[str], raw: str) -> tuple[list[Target], set[int]]:
             gap = words[end : hits[k + 1][0]]
             if all(w in _NUMBERS or w.isdigit() or w in ("the", "most") for w in gap):
                 continue
+        if k in selectors and words[end : end + 1] in (["one"], ["ones"], ["level"]):
+            # "the top one": a level of the part named before; resolved by parse_request.
+            used.update(range(start, end + 1))
+            found.append(
+                (start, Target("part", part="~" + canon, text=" ".join(words[start : end + 1])))
+            )
+            continue
         select, first = _selection(words, start, hits, k)
         used.update(range(first, end))
         text = " ".join(words[first:end])
@@ -327,7 +343,7 @@ def _selection(
 ) -> tuple[Selection | None, int]:
     """A "bottom two" / "second from the top" selection around a part word."""
     first = start
-    end_word: Literal["bottom", "top"] | None = None
+    end_word: Literal["bottom", "top", "middle"] | None = None
     count: int | None = None
     nth: int | None = None
     i = start - 1
@@ -337,6 +353,8 @@ def _selection(
             end_word = "bottom"
         elif w in _HIGH:
             end_word = "top"
+        elif w in _MIDDLE:
+            end_word = "middle"
         elif w in _NUMBERS:
             count = _NUMBERS[w]
         elif w.isdigit() and len(w) < 3:
@@ -357,6 +375,17 @@ def _selection(
     if nth is not None:
         return Selection(end_word, 1, nth), first
     return Selection(end_word, count or 1), first
+
+
+def _anaphora(target: Target, last_part: str | None) -> Target:
+    """Resolve "the top one" to a level of the part named before (or the part "top")."""
+    if target.kind != "part" or not (target.part or "").startswith("~"):
+        return target
+    end = str(target.part)[1:]
+    if last_part is None:
+        return Target("part", part=end, text=target.text)
+    side: Literal["bottom", "top"] = "top" if end == "top" else "bottom"
+    return Target("part", part=last_part, select=Selection(side), text=target.text)
 
 
 def _op(words: list[str]) -> tuple[Op, bool]:
@@ -396,11 +425,23 @@ def parse_request(text: str) -> Request:
         )
     edits: list[Edit] = []
     unknown: list[str] = []
+    last_part: str | None = None
     prev_op: Op | None = None
     prev_universal = False
     for mark, clause in _clauses(text):
         words = tokens(clause)
+        odd = sorted(set(words) & _UNPLACEABLE)
+        if odd:
+            raise AssignmentError(
+                f"I cannot tell {', '.join(repr(w) for w in odd)} on the voxel model in "
+                f"{text!r}: it has no front, back or sides of its own. Name the labels "
+                "you see on the labeled image instead, e.g. 'add labels 3 and 5'."
+            )
         targets, used = _targets(words, clause)
+        targets = [_anaphora(t, last_part) for t in targets]
+        for t in targets:
+            if t.kind == "part" and t.part not in ("top", "bottom"):
+                last_part = t.part
         universal = not targets and bool(set(words) & _UNIVERSAL)
         rest = bool(set(words) & _REST) and (
             bool(set(words) & _UNIVERSAL) or "the" in words or bool(set(words) & _NEGATIONS)
