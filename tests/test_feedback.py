@@ -280,5 +280,5 @@ def test_levels_by_position_and_by_reference():
 @pytest.mark.parametrize("text", ["only the left side", "panels on the front", "the right one"])
 def test_left_right_and_front_are_refused_not_guessed(text):
     grid, faces, a = _design("shelf", "a bookcase")
-    with pytest.raises(t2a.AssignmentError, match="name the labels|Name the labels"):
+    with pytest.raises(t2a.AssignmentError, match=r"[Nn]ame the labels"):
         t2a.feedback(a, text, faces, grid=grid)
