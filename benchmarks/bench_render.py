@@ -110,17 +110,11 @@ class Tiny:
         pb.disconnect(self.client)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--size", type=int, default=1024)
-    parser.add_argument("--repeat", type=int, default=3)
-    args = parser.parse_args()
-    size, repeat = args.size, args.repeat
-
-    faces = terrain_faces()
+def compare(title: str, faces, size: int, repeat: int) -> None:
+    """Time t2a against TinyRenderer on one labeled-faces object and print the table."""
     n_faces = sum(len(r.faces) for r in faces.regions)
     print(
-        f"object: {len(faces.regions)} regions ({len(faces.labels)} labeled), "
+        f"\n== {title}: {len(faces.regions)} regions ({len(faces.labels)} labeled), "
         f"{n_faces} exposed faces; images {size} x {size}"
     )
     tiny = Tiny(faces, size)
@@ -152,6 +146,35 @@ def main() -> None:
     print(f"{'t2a labeled view, one view':<34}{t_view:>9.3f}{t_tiny / t_view:>15.2f}")
     print(f"{'t2a render_labels, both views':<34}{t_both:>9.3f}{2 * t_tiny / t_both:>15.2f}")
     print("(the last ratio compares with two TinyRenderer frames)")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", type=int, default=1024)
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    size, repeat = args.size, args.repeat
+
+    compare("voxel terrain (the issue's size)", terrain_faces(), size, repeat)
+    bowl = t2a.normalize(t2a.generate("a bowl"))
+    compare(
+        "parametric bowl, pitch 0.04 m", t2a.label_faces(t2a.voxelize(bowl, 0.04)), size, repeat
+    )
+
+    # render_boxes, the planner's assembly picture: 10,000 loose cubes and a solid block.
+    rng = np.random.default_rng(1)
+    loose = np.argwhere(rng.random((40, 40, 40)) < 0.16)[:10000] * 0.1
+    solid = np.argwhere(np.ones((22, 22, 21), dtype=bool))[:10000] * 0.1
+    colors = rng.integers(0, 255, (10000, 3)).astype(np.uint8)
+    for name, lo in (("scattered", loose), ("solid block", solid)):
+        for ss in (1, 2):
+            t = best(
+                lambda lo=lo, ss=ss: t2a.render_boxes(
+                    lo, lo + 0.1, colors[: len(lo)], size=size, supersample=ss
+                ),
+                repeat,
+            )
+            print(f"render_boxes, {len(lo)} cubes, {name}, supersample {ss}: {t:.3f} s")
 
 
 if __name__ == "__main__":

@@ -371,7 +371,7 @@ def render_boxes(
     *,
     size: int = 1024,
     view: ViewSpec = DEFAULT_VIEW,
-    supersample: int = 2,
+    supersample: int = 1,
     margin: float = 0.04,
     outline: bool = True,
 ) -> bytes:
@@ -384,7 +384,8 @@ def render_boxes(
             alphas blend its colour with white (boxes stay opaque).
         size: width and height, pixels.
         view: a view name or a direction towards the viewer.
-        supersample: render at this many times the size and average down, 1 to 4.
+        supersample: render at this many times the size and average down, 1 to 4
+            (1 by default: fast for tens of thousands of boxes; 2 for smoother edges).
         margin: blank border on each side, as a fraction of ``size``.
         outline: draw a dark line around every visible box face.
 

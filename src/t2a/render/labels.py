@@ -229,28 +229,41 @@ class _Occupancy:
 
     def __init__(self, shape: tuple[int, int]) -> None:
         self.grid = np.zeros(shape, dtype=bool)
-        self.recent: list[tuple[int, int, int, int]] = []
+        c = self.CELL
+        self.cells = np.zeros((-(-shape[0] // c), -(-shape[1] // c)), dtype=bool)
+        self.recent = np.zeros((self.REBUILD, 4), dtype=np.int64)
+        self.count = 0
+        self.rebuild()
+
+    def sync(self) -> None:
+        """Take every pixel set in ``grid`` (after writing to it directly)."""
+        c = self.CELL
+        h, w = self.grid.shape
+        hc, wc = self.cells.shape
+        padded = np.zeros((hc * c, wc * c), dtype=bool)
+        padded[:h, :w] = self.grid
+        self.cells |= padded.reshape(hc, c, wc, c).any(axis=(1, 3))
         self.rebuild()
 
     def rebuild(self) -> None:
-        """Refresh the cell table from ``grid`` (after writing to ``grid`` directly)."""
-        c = self.CELL
-        h, w = self.grid.shape
-        hc, wc = -(-h // c), -(-w // c)
-        padded = np.zeros((hc * c, wc * c), dtype=bool)
-        padded[:h, :w] = self.grid
-        cells = padded.reshape(hc, c, wc, c).any(axis=(1, 3))
+        """Refresh the summed-area table of the cells."""
+        hc, wc = self.cells.shape
         table = np.zeros((hc + 1, wc + 1), dtype=np.int32)
-        np.cumsum(np.cumsum(cells, axis=0, dtype=np.int32), axis=1, out=table[1:, 1:])
+        np.cumsum(np.cumsum(self.cells, axis=0, dtype=np.int32), axis=1, out=table[1:, 1:])
         self.table = table
-        self.recent = []
+        self.count = 0
 
     def add(self, box: tuple[int, int, int, int]) -> None:
         """Take the pixels of ``box`` (x0, y0, x1, y1; x1, y1 exclusive)."""
         x0, y0, x1, y1 = box
+        c = self.CELL
         self.grid[max(0, y0) : max(0, y1), max(0, x0) : max(0, x1)] = True
-        self.recent.append(box)
-        if len(self.recent) >= self.REBUILD:
+        self.cells[max(0, y0) // c : -(-max(0, y1) // c), max(0, x0) // c : -(-max(0, x1) // c)] = (
+            True
+        )
+        self.recent[self.count] = box
+        self.count += 1
+        if self.count >= self.REBUILD:
             self.rebuild()
 
     def free(self, x0: np.ndarray, y0: np.ndarray, x1: np.ndarray, y1: np.ndarray) -> np.ndarray:
@@ -260,8 +273,8 @@ class _Occupancy:
         cx1, cy1 = -(-x1 // c), -(-y1 // c)
         t = self.table
         ok = (t[cy1, cx1] - t[cy0, cx1] - t[cy1, cx0] + t[cy0, cx0]) == 0
-        if self.recent and ok.any():
-            r = np.asarray(self.recent)
+        if self.count and ok.any():
+            r = self.recent[: self.count]
             hit = (
                 (x0[:, None] < r[None, :, 2])
                 & (r[None, :, 0] < x1[:, None])
@@ -323,7 +336,7 @@ def place_labels(
     for r in visible:
         ax, ay = (int(v) for v in anchors.anchor[r])
         occupied.grid[max(0, ay - dot) : ay + dot + 1, max(0, ax - dot) : ax + dot + 1] = True
-    occupied.rebuild()
+    occupied.sync()
 
     placed: dict[int, Placement] = {}
     pending: list[int] = []
@@ -345,7 +358,7 @@ def place_labels(
                 break
         else:
             pending.append(r)
-    occupied.rebuild()
+    occupied.sync()
 
     if pending:
         background = np.pad((region_buf < 0).astype(np.int32), ((1, 0), (1, 0)))
