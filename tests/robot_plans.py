@@ -45,12 +45,13 @@ def block_plan(
         rot = np.column_stack([np.cross([0, 0, 1], [0, 1, 0]), [0, 0, 1], [0, 1, 0]])
         rv = Rotation.from_matrix(rot).as_rotvec()
         y = at[1] + (ny / 2) * edge + t / 2
+        x = at[0] + (nx // 2 - (nx - 1) / 2) * edge
         comps.append(
             Component(
                 kind="panel",
                 t=1,
                 s=1,
-                pose=[at[0], y, (nz - 0.5) * edge, *rv],
+                pose=[x, y, (nz - 0.5) * edge, *rv],
                 approach=[0, -1, 0],
                 voxel=(nx // 2, ny - 1, nz - 1),
                 face="+y",
@@ -59,12 +60,13 @@ def block_plan(
     if top_panels:
         for i in range(nx):
             x = at[0] + (i - (nx - 1) / 2) * edge
+            y = at[1] + (ny // 2 - (ny - 1) / 2) * edge
             comps.append(
                 Component(
                     kind="panel",
                     t=1,
                     s=1,
-                    pose=[x, at[1], nz * edge + t / 2, 0, 0, 0],
+                    pose=[x, y, nz * edge + t / 2, 0, 0, 0],
                     approach=[0, 0, -1],
                     voxel=(i, ny // 2, nz - 1),
                     face="+z",

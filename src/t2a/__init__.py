@@ -79,6 +79,9 @@ _LAZY: dict[str, str] = {
     "Violation": "t2a.assembly.verify",
     "check_plan": "t2a.robot.check",
     "FeasibilityReport": "t2a.robot.report",
+    "ExecutionReport": "t2a.executors.report",
+    "urscript_program": "t2a.executors.urscript",
+    "validate_urscript": "t2a.executors.validate",
 }
 
 

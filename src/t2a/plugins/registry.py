@@ -46,6 +46,7 @@ BUILTIN_PLUGINS: tuple[str, ...] = (
     "t2a.generators.plugin",
     "t2a.render.plugin",
     "t2a.providers.plugin",
+    "t2a.executors.plugin",
 )
 
 BUILTIN = "built-in"

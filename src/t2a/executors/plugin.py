@@ -1,0 +1,208 @@
+"""The built-in executors: ``urscript``, ``ursocket``, ``pybullet`` and ``rtde``.
+
+Each takes ``(plan, cell, feasibility, **options)``. With no feasibility report
+the plan is checked first (`t2a.check_plan`), so what runs is always what was
+checked.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from t2a.errors import ExecutionError
+from t2a.executors.report import ExecutionReport
+from t2a.executors.urscript import GripperCalls, urscript_program
+from t2a.executors.validate import check_urscript
+from t2a.models import AssemblyPlan, Cell
+from t2a.plugins.backends import Executor
+from t2a.plugins.hookspecs import hookimpl
+from t2a.robot.report import FeasibilityReport
+
+__all__ = [
+    "PyBulletExecutor",
+    "RTDEExecutor",
+    "URScriptExecutor",
+    "URSocketExecutor",
+    "register_executors",
+]
+
+
+def _checked(plan: AssemblyPlan, cell: Cell | None, feasibility: Any) -> tuple[Cell, Any]:
+    cell = cell or plan.cell
+    if feasibility is None:
+        from t2a.robot.check import check_plan
+
+        feasibility = check_plan(plan, cell)
+    if not isinstance(feasibility, FeasibilityReport):
+        raise ExecutionError(
+            f"expected a t2a.FeasibilityReport from t2a.check_plan, got {type(feasibility)!r}"
+        )
+    return cell, feasibility
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="ascii") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+class _ScriptOptions(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    name: str = "t2a_build"
+    comments: tuple[str, ...] = ()
+    force: bool = False
+    gripper: GripperCalls = Field(default_factory=GripperCalls)
+
+
+class URScriptExecutor(Executor):
+    """Writes the checked motion as a URScript program (and validates it)."""
+
+    name = "urscript"
+    description = "URScript program for the UR20 cell (movej/movel, Robotiq URCap calls)"
+
+    class Options(_ScriptOptions):
+        """``path``: where to write the program (optional; the text is in the report)."""
+
+        path: str | None = None
+
+    def execute(self, plan: Any, cell: Any, feasibility: Any, **options: Any) -> Any:
+        """Write the program; the report carries its text and path."""
+        opts = self.parse_options(options)
+        cell, feasibility = _checked(plan, cell, feasibility)
+        text = urscript_program(
+            plan,
+            feasibility,
+            cell,
+            name=opts.name,
+            gripper=opts.gripper,
+            comments=opts.comments,
+            force=opts.force,
+        )
+        check_urscript(text, functions=opts.gripper.functions)
+        if opts.path is not None:
+            _write_atomic(Path(opts.path), text)
+        skipped = sum(not c.ok for c in feasibility.components)
+        return ExecutionReport(
+            executor=self.name,
+            ok=feasibility.ok,
+            message=f"{len(text.splitlines())} lines" + (f"; {skipped} skipped" if skipped else ""),
+            program=text,
+            path=opts.path,
+            stats={"build_time": feasibility.total_time},
+        )
+
+
+class URSocketExecutor(Executor):
+    """Sends the program to a controller's secondary client interface (port 30002)."""
+
+    name = "ursocket"
+    description = "send the URScript program to a UR controller at host:30002"
+
+    class Options(_ScriptOptions):
+        """``host`` of the controller (or URSim), ``port`` and ``timeout`` (s)."""
+
+        host: str
+        port: int = 30002
+        timeout: float = 5.0
+
+    def execute(self, plan: Any, cell: Any, feasibility: Any, **options: Any) -> Any:
+        """Build, validate and send the program."""
+        from t2a.executors.ursocket import send_program
+
+        opts = self.parse_options(options)
+        cell, feasibility = _checked(plan, cell, feasibility)
+        text = urscript_program(
+            plan,
+            feasibility,
+            cell,
+            name=opts.name,
+            gripper=opts.gripper,
+            comments=opts.comments,
+            force=opts.force,
+        )
+        check_urscript(text, functions=opts.gripper.functions)
+        sent = send_program(text, opts.host, opts.port, timeout=opts.timeout)
+        return ExecutionReport(
+            executor=self.name,
+            ok=feasibility.ok,
+            message=f"sent {sent} bytes to {opts.host}:{opts.port}",
+            program=text,
+            stats={"bytes": float(sent), "build_time": feasibility.total_time},
+        )
+
+
+class PyBulletExecutor(Executor):
+    """Builds the plan in PyBullet and measures it (the reference executor)."""
+
+    name = "pybullet"
+    description = "PyBullet simulation: placement error, unplanned contacts, settling"
+
+    class Options(BaseModel):
+        """See `t2a.executors.pybullet_sim.simulate` for each option."""
+
+        model_config = ConfigDict(extra="forbid")
+
+        dt: float = Field(default=1.0 / 240.0, gt=0)
+        settle: float = Field(default=1.0, ge=0)
+        contact_tolerance: float = Field(default=0.002, ge=0)
+        frames: str | None = None
+        gif: str | None = None
+        frame_period: float = Field(default=2.0, gt=0)
+        tolerance: float = Field(default=0.005, gt=0)
+
+    def execute(self, plan: Any, cell: Any, feasibility: Any, **options: Any) -> Any:
+        """Simulate the build and return the measurements."""
+        from t2a.executors.pybullet_sim import simulate
+
+        opts = self.parse_options(options)
+        cell, feasibility = _checked(plan, cell, feasibility)
+        return simulate(plan, feasibility, cell, **opts.model_dump())
+
+
+class RTDEExecutor(Executor):
+    """Drives a real controller or URSim over RTDE (needs the ``rtde`` extra)."""
+
+    name = "rtde"
+    description = "drive a UR controller over RTDE with ur_rtde (optional extra)"
+
+    class Options(BaseModel):
+        """``host`` (default ``$T2A_RTDE_HOST``) and the gripper calls."""
+
+        model_config = ConfigDict(extra="forbid")
+
+        host: str | None = None
+        gripper: GripperCalls = Field(default_factory=GripperCalls)
+
+    def execute(self, plan: Any, cell: Any, feasibility: Any, **options: Any) -> Any:
+        """Run every checked segment on the controller."""
+        from t2a.executors.rtde import rtde_host, run_rtde
+
+        opts = self.parse_options(options)
+        cell, feasibility = _checked(plan, cell, feasibility)
+        host = rtde_host(opts.host)
+        count = run_rtde(plan, feasibility, cell, host=host, gripper=opts.gripper)
+        return ExecutionReport(
+            executor=self.name,
+            ok=True,
+            message=f"ran {count} segments on {host}",
+            stats={"segments": float(count), "build_time": feasibility.total_time},
+        )
+
+
+@hookimpl
+def register_executors(register: Any) -> None:
+    """Register the four built-in executors."""
+    for backend in (URScriptExecutor(), URSocketExecutor(), PyBulletExecutor(), RTDEExecutor()):
+        register(backend)

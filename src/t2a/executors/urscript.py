@@ -1,0 +1,194 @@
+"""URScript for the cell: the checked motion as one ``def``…``end`` program.
+
+The program follows the paper's Appendix B: home, open; for each component
+above the source, down, close, up; to above the target, along the approach,
+open, back. Transit segments become ``movej`` to the checked joint solutions
+(rad); straight segments become ``movel`` to TCP poses in the robot Base frame
+(``p[x, y, z, rx, ry, rz]``, metres and rotation vector) after ``set_tcp``.
+The payload changes with ``set_target_payload`` when a part is picked or
+released. Gripper actions are Robotiq URCap calls by default and can be
+replaced (`GripperCalls`).
+
+Text from a person or a model (the prompt, part names, notes) only ever
+appears in comments, after `sanitize_comment`.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from t2a.errors import ExecutionError
+from t2a.models import AssemblyPlan, Cell
+from t2a.robot.gripper import gripper_shape
+from t2a.robot.report import FeasibilityReport, Segment
+
+__all__ = ["GripperCalls", "sanitize_comment", "urscript_program"]
+
+_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,62}$")
+
+
+class GripperCalls(BaseModel):
+    """The URScript lines that drive the gripper; ``{placeholders}`` are filled in.
+
+    Placeholders: ``{pos}`` (Robotiq position 0-255, 0 open), ``{width}`` (m),
+    ``{force}`` (0-255). ``functions`` names every function these lines call,
+    so the validator accepts them. The defaults need Robotiq's gripper URCap on
+    the controller.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    setup: tuple[str, ...] = (
+        "rq_activate_and_wait()",
+        "rq_set_speed(255)",
+        "rq_set_force({force})",
+    )
+    open: str = "rq_move_and_wait({pos})"
+    close: str = "rq_close_and_wait()"
+    release: str = "rq_move_and_wait({pos})"
+    functions: tuple[str, ...] = Field(
+        default=(
+            "rq_activate_and_wait",
+            "rq_set_speed",
+            "rq_set_force",
+            "rq_move_and_wait",
+            "rq_close_and_wait",
+            "rq_open_and_wait",
+        )
+    )
+
+
+def sanitize_comment(text: object, limit: int = 160) -> str:
+    """Text safe to put after ``#``: printable ASCII, one line, at most ``limit`` chars."""
+    s = str(text)
+    s = "".join(ch if 32 <= ord(ch) < 127 else " " for ch in s)
+    s = re.sub(r"\s+", " ", s).strip()
+    return s[:limit] + ("..." if len(s) > limit else "")
+
+
+def _num(x: float) -> str:
+    if not math.isfinite(x):
+        raise ExecutionError(f"refusing to write a non-finite number ({x}) into URScript")
+    v = round(float(x), 6)
+    return "0" if v == 0 else f"{v:.6f}".rstrip("0").rstrip(".")
+
+
+def _list(values: Iterable[float]) -> str:
+    return "[" + ", ".join(_num(v) for v in values) + "]"
+
+
+def _pose(values: Iterable[float]) -> str:
+    return "p" + _list(values)
+
+
+def _robotiq_pos(width: float, stroke: float) -> int:
+    return round(255 * (1.0 - min(max(width / stroke, 0.0), 1.0)))
+
+
+def urscript_program(
+    plan: AssemblyPlan,
+    report: FeasibilityReport,
+    cell: Cell | None = None,
+    *,
+    name: str = "t2a_build",
+    gripper: GripperCalls | None = None,
+    comments: Sequence[str] = (),
+    force: bool = False,
+    acceleration: float | None = None,
+) -> str:
+    """The URScript program that runs ``report``'s checked motion.
+
+    Args:
+        plan: the plan (for component kinds, masses and comments).
+        report: the `t2a.FeasibilityReport` of ``plan`` in ``cell``.
+        cell: the cell (default ``plan.cell``); gripper TCP, widths and force.
+        name: the program's function name (letters, digits, underscores).
+        gripper: the gripper lines (default: Robotiq URCap calls).
+        comments: free text (prompt, feedback...) for the header, sanitized.
+        force: write the feasible components even when others fail (they are
+            skipped with a comment); otherwise an infeasible report is refused.
+        acceleration: ``movej`` acceleration (rad/s²); default the slowest joint's.
+
+    Raises:
+        ExecutionError: the report is infeasible and ``force`` is false, or the
+            name is not a URScript identifier.
+    """
+    cell = cell or plan.cell
+    gripper = gripper or GripperCalls()
+    if not _NAME.match(name):
+        raise ExecutionError(f"program name {name!r} is not a URScript identifier")
+    if not report.ok and not force:
+        raise ExecutionError(
+            "refusing to write a program for an infeasible plan:\n"
+            + report.summary()
+            + "\nFix the plan or cell, or pass force=True to skip the failing components."
+        )
+    g = cell.gripper
+    lib = plan.library
+    shape = gripper_shape(g)
+    fill = {
+        "force": g.force,
+        "pos": _robotiq_pos(g.open_width, g.stroke),
+        "width": _num(g.open_width),
+    }
+    release = dict(fill, pos=_robotiq_pos(g.release_width, g.stroke), width=_num(g.release_width))
+    lim = report.limits
+    v_j = float(np.min(lim.velocity))
+    a_j = float(acceleration if acceleration is not None else np.min(lim.acceleration))
+    a_l = lim.linear_acceleration
+    tcp_z = float(g.tcp[2])
+    grip_cog = [0.0, 0.0, 0.4 * tcp_z]
+
+    def payload(part_mass: float, part_z: float) -> str:
+        m = shape.mass + part_mass
+        cz = (shape.mass * grip_cog[2] + part_mass * part_z) / m
+        return f"set_target_payload({_num(m)}, {_list([0.0, 0.0, cz])})"
+
+    lines = [f"def {name}():"]
+    body: list[str] = []
+    add = body.append
+    add(f"# t2a: {len(plan.components)} components for a {report.robot.upper()}")
+    for c in comments:
+        add("# " + sanitize_comment(c))
+    add(f"# checked build time {report.total_time:.1f} s; joint speed {v_j:.3f} rad/s")
+    add(f"set_tcp({_pose(g.tcp)})")
+    add(payload(0.0, 0.0))
+    for line in gripper.setup:
+        add(line.format(**fill))
+    add(f"movej({_list(report.home)}, a={_num(a_j)}, v={_num(v_j)})")
+    add(gripper.open.format(**fill))
+    for check, comp in zip(report.components, plan.components):
+        where = ", ".join(f"{v:.3f}" for v in comp.pose[:3])
+        label = "" if comp.label is None else f", label {comp.label}"
+        add(f"# component {check.index}: {comp.kind} at ({where}) m{label}")
+        if not check.ok:
+            bad = check.failure()
+            reason = sanitize_comment(bad.reason if bad else "not checked")
+            add(f"# skipped: {bad.step if bad else ''}: {reason}")
+            continue
+        mass = lib.cube_mass if comp.kind == "structural" else lib.panel_mass
+        half = lib.cube_edge / 2 if comp.kind == "structural" else lib.panel_thickness / 2
+        for seg in check.segments:
+            add(_move(seg, a_j, v_j, a_l))
+            if seg.step == "pick":
+                add(gripper.close.format(**fill))
+                add(payload(mass, tcp_z + half))
+            elif seg.step == "place":
+                add(gripper.release.format(**release))
+                add(payload(0.0, 0.0))
+    for seg in report.final:
+        add(_move(seg, a_j, v_j, a_l))
+    lines += ["  " + b for b in body]
+    lines.append("end")
+    return "\n".join(lines) + "\n"
+
+
+def _move(seg: Segment, a_j: float, v_j: float, a_l: float) -> str:
+    if seg.kind == "transit":
+        return f"movej({_list(seg.q_end)}, a={_num(a_j)}, v={_num(v_j)})  # {seg.step}"
+    return f"movel({_pose(seg.tcp_end)}, a={_num(a_l)}, v={_num(seg.speed)})  # {seg.step}"
