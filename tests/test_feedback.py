@@ -81,6 +81,9 @@ CHAIR_PARAPHRASES = {
     "keep the seat but drop the backrest": {"seat"},
     "hmm, no backrest panels; the seat is enough": {"seat"},
     "Back support only.": {"backrest"},
+    "seat yes, backrest no": {"seat"},
+    "no panels on the seat, backrest or legs": set(),
+    "panels on the seat, the chair back and the legs": {"seat", "backrest", "leg"},
 }
 
 

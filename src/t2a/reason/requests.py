@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal
 
 from t2a.errors import AssignmentError
@@ -98,11 +98,10 @@ class Edit:
 
 @dataclass(frozen=True)
 class Request:
-    """A parsed request: its edits in order, and the words that could not be placed."""
+    """A parsed request: its edits in order."""
 
     text: str
     edits: tuple[Edit, ...]
-    unknown: tuple[str, ...] = field(default=())
 
     def describe(self) -> str:
         """The reading in words: "remove backrest; add labels 3"."""
@@ -254,7 +253,8 @@ def _phrase_table() -> list[tuple[tuple[str, ...], str]]:
 
 _PART_PHRASES = _phrase_table()
 
-# Clause boundaries; "!" marks an exception ("except ..."), "^" a soft one ("but ...").
+# Clause boundaries; "!" marks an exception ("except ..."), "^" a soft one ("but ..."),
+# "," a list item that keeps the operation before it unless it has its own.
 _SPLITS: tuple[tuple[re.Pattern[str], str], ...] = (
     (re.compile(r"[.;!?]+"), " | "),
     (re.compile(r"\b(?:except(?: for)?|apart from|other than|save for|aside from)\b"), " |! "),
@@ -264,6 +264,7 @@ _SPLITS: tuple[tuple[re.Pattern[str], str], ...] = (
     (re.compile(r"\band(?=\s+(?:not|no|nothing|nowhere)\b)"), " | "),
     (re.compile(r"(?:,\s*|\band\s+)(?=(?:also|plus|add)\b)"), " | "),
     (re.compile(r"(?<=\w)\s+(?=also\b)"), " | "),
+    (re.compile(r","), " |, "),
 )
 
 
@@ -279,7 +280,7 @@ def _clauses(text: str) -> list[tuple[str, str]]:
     out = []
     for piece in t.split("|"):
         mark = ""
-        if piece and piece[0] in "!^":
+        if piece and piece[0] in "!^,":
             mark, piece = piece[0], piece[1:]
         if piece.strip() or mark:
             out.append((mark, piece.strip()))
@@ -412,11 +413,13 @@ def parse_request(text: str) -> Request:
         text: the person's words ("panels only on the seat, not the backrest").
 
     Returns:
-        the `Request`; ``unknown`` lists words that looked like targets but are
-        no known part (the caller decides whether that is an error).
+        the `Request`, with at least one edit.
 
     Raises:
-        AssignmentError: the request is empty.
+        AssignmentError: the request is empty, names something after "on",
+            "from", "to"... that is no part or label it knows, says what to do
+            but not where, uses left/right/front, or has nothing it can read.
+            The message suggests phrasings that work.
     """
     if not text or not text.strip():
         raise AssignmentError(
@@ -449,6 +452,8 @@ def parse_request(text: str) -> Request:
         op, explicit = _op(words)
         if mark == "!" and prev_op is not None:
             op = "set" if prev_op == "remove" else "remove"
+        elif mark == "," and not explicit and prev_op is not None:
+            op = prev_op
         elif mark == "^" and not explicit and prev_op is not None:
             if prev_universal:
                 op = "set" if prev_op == "remove" else "remove"
@@ -459,7 +464,7 @@ def parse_request(text: str) -> Request:
             if (
                 w in _PREP_BEFORE_TARGET
                 and i + 1 < len(words)
-                and not targets_cover(i, used, words)
+                and not _targets_cover(i, used, words)
             ):
                 j = i + 1
                 while j < len(words) and words[j] in ("the", "its", "my", "this", "that", "a"):
@@ -489,14 +494,11 @@ def parse_request(text: str) -> Request:
             "I know. " + suggestions()
         )
     if not edits:
-        hint = f" (I did not recognise {', '.join(repr(u) for u in unknown)})" if unknown else ""
-        raise AssignmentError(
-            f"I could not understand the request {text!r}{hint}. " + suggestions()
-        )
-    return Request(text=text, edits=tuple(edits), unknown=tuple(dict.fromkeys(unknown)))
+        raise AssignmentError(f"I could not understand the request {text!r}. " + suggestions())
+    return Request(text=text, edits=tuple(edits))
 
 
-def targets_cover(i: int, used: set[int], words: list[str]) -> bool:
+def _targets_cover(i: int, used: set[int], words: list[str]) -> bool:
     """Whether the words after position ``i`` start with a recognised target."""
     j = i + 1
     while j < len(words) and words[j] in ("the", "its", "my", "this", "that", "a"):
