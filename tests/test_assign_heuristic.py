@@ -235,3 +235,18 @@ def test_real_coffee_table_gets_its_top_only(shared_meshes):
     assert chosen and all(r.direction == "+z" for r in chosen)
     assert all(r.centroid[2] > 0.5 * top for r in chosen)
     assert sum(r.area for r in chosen) > 0.5 * max(r.area for r in faces.regions)
+
+
+def test_real_meshes_take_feedback(shared_meshes):
+    grid, faces = _real(shared_meshes, "cube_bookcase.obj")
+    a = t2a.assign("a bookcase", faces, grid=grid)
+    heights = sorted({round(float(faces.region(label).centroid[2]), 3) for label in a.labels})
+    b = t2a.feedback(a, "only the bottom two tiers", faces, grid=grid)
+    assert {round(float(faces.region(label).centroid[2]), 3) for label in b.labels} == set(
+        heights[:2]
+    )
+    grid, faces = _real(shared_meshes, "open_box_bin.stl")
+    a = t2a.assign("a bin", faces, grid=grid)
+    b = t2a.feedback(a, "only the bottom", faces, grid=grid)
+    (floor,) = (faces.region(label) for label in b.labels)
+    assert floor.direction == "+z" and floor.centroid[2] < 0.5 * grid.pitch * grid.shape[2]
