@@ -12,6 +12,7 @@ nav:
   - Core models: models.md
   - Writing a plugin: plugins.md
   - Generators: generators.md
+  - Discretize: discretize.md
   - Rendering: render.md
   - VLM tasks and providers: vlm.md
   - Assigners and feedback: assigners.md

@@ -298,3 +298,37 @@ def test_the_open_bin_is_a_floor_and_a_ring_of_walls(shared_meshes):
     ring = np.ones((4, 4), bool)
     ring[1:3, 1:3] = False
     assert np.array_equal(grid.occupancy[:, :, 1], ring)
+
+
+def post_on_a_plate() -> trimesh.Trimesh:
+    """A 1 × 1 × 3 post standing on a 5 × 5 × 1 plate, every face on a grid plane."""
+    plate = box_between((-0.25, -0.25, 0), (0.25, 0.25, 0.1))
+    post = box_between((-0.05, -0.05, 0.1), (0.05, 0.05, 0.4))
+    return trimesh.util.concatenate([plate, post])
+
+
+def test_faces_on_interior_grid_planes_go_to_the_solid_side():
+    grid = quiet_voxelize(t2a.normalize(post_on_a_plate()), 0.1)
+    assert grid.shape == (5, 5, 4)
+    assert grid.count == 25 + 3
+    assert grid.occupancy[2, 2].all()
+
+
+def test_inverted_winding_does_not_change_the_cubes():
+    mesh = post_on_a_plate()
+    inverted = trimesh.Trimesh(mesh.vertices, mesh.faces[:, ::-1], process=False)
+    assert quiet_voxelize(t2a.normalize(inverted), 0.1) == quiet_voxelize(t2a.normalize(mesh), 0.1)
+
+
+def test_a_double_sided_sheet_on_a_grid_plane_is_one_cube_thick():
+    quad = np.array([[-0.2, -0.2, 0.2], [0.2, -0.2, 0.2], [0.2, 0.2, 0.2], [-0.2, 0.2, 0.2]])
+    front = [[0, 1, 2], [0, 2, 3]]
+    back = [[2, 1, 0], [3, 2, 0]]
+    stand = box_between((-0.05, -0.05, 0), (0.05, 0.05, 0.3))  # passes through the sheet
+    sheet = trimesh.Trimesh(quad, front + back, process=False)
+    mesh = t2a.normalize(trimesh.util.concatenate([stand, sheet]))
+    grid = quiet_voxelize(mesh, 0.1)
+    assert grid.shape == (4, 4, 3)
+    # the sheet lies between layers 1 and 2: it fills one of them, not both
+    assert grid.occupancy[:, :, 1].all()
+    assert grid.occupancy[:, :, 2].sum() == 4  # only the stand

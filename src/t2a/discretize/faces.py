@@ -14,7 +14,10 @@ regions in label order, then the unreachable ones in the same order.
 
 from __future__ import annotations
 
+import gc
 import math
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
@@ -121,7 +124,7 @@ def label_faces(
         front = tuple(c + 1 + int(NORMALS[d, a]) for a, c in enumerate(coords))
         enclosed = np.bincount(ids, weights=voids[front], minlength=count) > 0
         if axis < 2:
-            blocked = approach_blocked(occ, d, steps)[coords]
+            blocked = approach_blocked(occ, d, steps, coords)
             share = np.bincount(ids, weights=blocked, minlength=count) / sizes
         else:
             share = np.zeros(count)
@@ -174,22 +177,23 @@ def label_faces(
     prototype = FaceRegion(
         label=1, direction="+z", faces=faces_of[0], plane=0.0, area=1.0, centroid=[0, 0, 0]
     )
-    regions = tuple(
-        prototype.model_copy(
-            update={
-                "label": lab or None,
-                "direction": DIRECTIONS[direction_list[i]],
-                "faces": faces_of[i],
-                "plane": plane_list[i],
-                "area": area_list[i],
-                "centroid": centroid_of[i],
-                "parts": parts_of[i],
-                "reachable": lab > 0,
-                "reason": _REASONS[reason_list[i]],
-            }
+    with _gc_paused():
+        regions = tuple(
+            prototype.model_copy(
+                update={
+                    "label": lab or None,
+                    "direction": DIRECTIONS[direction_list[i]],
+                    "faces": faces_of[i],
+                    "plane": plane_list[i],
+                    "area": area_list[i],
+                    "centroid": centroid_of[i],
+                    "parts": parts_of[i],
+                    "reachable": lab > 0,
+                    "reason": _REASONS[reason_list[i]],
+                }
+            )
+            for i, lab in zip(order_list, labels_in_order)
         )
-        for i, lab in zip(order_list, labels_in_order)
-    )
     return LabeledFaces(
         regions=regions,
         pitch=pitch,
@@ -202,6 +206,22 @@ def label_faces(
             "label_order": _ORDER_TEXT,
         },
     )
+
+
+@contextmanager
+def _gc_paused() -> Iterator[None]:
+    """Pause the cyclic garbage collector while many acyclic objects are made.
+
+    Building a hundred thousand regions otherwise triggers repeated full
+    collections that cost as much as the building itself.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def _region_parts(

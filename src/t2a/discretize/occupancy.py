@@ -1,8 +1,8 @@
 """Surface occupancy: which grid cells the mesh surface passes through, and their parts.
 
 A cell is occupied when a surface sample (see `t2a.discretize.sampling`) falls
-inside it; samples are spaced at a third of the pitch, so any piece of surface
-that crosses a cell over more than about a quarter of the pitch marks it, and a
+inside it; samples are at most a third of the pitch apart, so any piece of surface
+that crosses a cell over more than about 0.4 pitch marks it, and a
 sheet of any thickness (a 1 cm tabletop, a lampshade shell) marks at least one
 layer.
 
@@ -132,7 +132,8 @@ def surface_cells(
             occupied,
             np.concatenate(amb_high),
             np.concatenate(amb_axis),
-            normal_sign[on_owner],
+            on_owner,
+            normal_sign,
             shape,
             strides,
         )
@@ -153,13 +154,24 @@ def _resolve_plane_faces(
     occupied: np.ndarray,
     high: np.ndarray,
     axis: np.ndarray,
-    sign: np.ndarray,
+    owner: np.ndarray,
+    sign_of: np.ndarray,
     shape: np.ndarray,
     strides: np.ndarray,
 ) -> np.ndarray:
     """Decide the side of each on-plane sample (see the module docstring); marks ``occupied``.
 
-    Returns the flat cell each sample went to.
+    Args:
+        occupied: flat occupancy from the other samples (updated in place).
+        high: flat cell on the high side of each on-plane sample.
+        axis: axis of each sample's plane.
+        owner: triangle of each sample.
+        sign_of: per triangle, the sign of its normal along its plane's axis.
+        shape: grid shape.
+        strides: C-order strides of the flat index.
+
+    Returns:
+        The flat cell each sample went to.
     """
     step = strides[axis]
     low = high - step
@@ -170,7 +182,10 @@ def _resolve_plane_faces(
     p_axis = axis[first]
     p_step = strides[p_axis]
     p_high = p_low + p_step
-    vote = np.bincount(inverse, weights=sign, minlength=len(pairs))
+    # one vote per triangle and pair, whatever its number of samples there
+    base = int(owner.max()) + 1
+    votes = np.unique(inverse.astype(np.int64) * base + owner)
+    vote = np.bincount(votes // base, weights=sign_of[votes % base], minlength=len(pairs))
 
     low_taken = occupied[p_low]
     high_taken = occupied[p_high]

@@ -79,23 +79,30 @@ def approach_steps(pitch: float, approach_distance: float) -> int:
     return max(1, math.ceil(approach_distance / pitch - 1e-9))
 
 
-def approach_blocked(occupancy: np.ndarray, direction: int, steps: int) -> np.ndarray:
-    """Bool grid: cells with an occupied cell 1..``steps`` cells ahead in direction ``direction``.
+def approach_blocked(
+    occupancy: np.ndarray, direction: int, steps: int, cells: tuple[np.ndarray, ...]
+) -> np.ndarray:
+    """Whether each of ``cells`` has an occupied cell 1..``steps`` cells ahead.
 
-    ``direction`` indexes `t2a.models.DIRECTIONS`.
+    Args:
+        occupancy: (nx, ny, nz) bool grid.
+        direction: index into `t2a.models.DIRECTIONS` of the way to look.
+        steps: how many cells ahead to look (see `approach_steps`).
+        cells: the cells' indices as three (k,) int arrays (as `numpy.nonzero` gives).
 
-    Vectorized with a cumulative sum along the axis.
+    Returns:
+        (k,) bool array. Cells beyond the grid are empty. Vectorized over the
+        cells; the loop runs over the steps.
     """
     axis, sign = direction // 2, 1 if direction % 2 == 0 else -1
-    occ = occupancy if sign > 0 else np.flip(occupancy, axis=axis)
-    n = occ.shape[axis]
-    pad_width = [(0, 0)] * 3
-    pad_width[axis] = (1, steps)
-    csum = np.cumsum(np.pad(occ, pad_width).astype(np.int32), axis=axis)
-    # cells 1..steps ahead of cell i: csum[i + 1 + steps] - csum[i + 1] in padded indexing
-    take_hi = [slice(None)] * 3
-    take_lo = [slice(None)] * 3
-    take_hi[axis] = slice(1 + steps, 1 + steps + n)
-    take_lo[axis] = slice(1, 1 + n)
-    ahead = (csum[tuple(take_hi)] - csum[tuple(take_lo)]) > 0
-    return ahead if sign > 0 else np.flip(ahead, axis=axis)
+    n = occupancy.shape[axis]
+    blocked = np.zeros(len(cells[0]), dtype=bool)
+    for t in range(1, steps + 1):
+        ahead = cells[axis] + sign * t
+        inside = (ahead >= 0) & (ahead < n)
+        if not inside.any():
+            break
+        index = [c[inside] for c in cells]
+        index[axis] = ahead[inside]
+        blocked[inside] |= occupancy[tuple(index)]
+    return blocked
