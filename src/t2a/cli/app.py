@@ -13,7 +13,7 @@ from collections.abc import Callable, Sequence
 from pydantic import ValidationError
 
 import t2a
-from t2a.cli import plugins, stats
+from t2a.cli import bench, design, plugins, stats
 from t2a.errors import T2AError
 
 __all__ = ["main"]
@@ -21,7 +21,7 @@ __all__ = ["main"]
 Command = Callable[[argparse.Namespace], int]
 
 #: Command modules, each with ``add_parser(subparsers)``.
-COMMANDS = (plugins, stats)
+COMMANDS = (design, plugins, stats, bench)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,244 @@
+"""`t2a run`, `feedback`, `undo`, `simulate`, `export`: the main job and the conversation."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+import time
+import warnings
+from pathlib import Path
+from typing import Any
+
+from t2a.errors import T2AError
+
+#: Exit code of `t2a run` when the plan is made but the robot cannot build it.
+EXIT_INFEASIBLE = 3
+
+
+class _Progress:
+    """Stage progress on stderr: one updating line on a terminal, plain lines otherwise."""
+
+    def __init__(self, quiet: bool) -> None:
+        self.quiet = quiet
+        self.tty = sys.stderr.isatty()
+        self.start = 0.0
+
+    def __call__(self, stage: str, event: str) -> None:
+        if self.quiet:
+            return
+        from t2a.pipeline.design import STAGES
+
+        n = STAGES.index(stage) + 1 if stage in STAGES else 0
+        if event == "start":
+            self.start = time.perf_counter()
+            if self.tty:
+                bar = "#" * n + "." * (len(STAGES) - n)
+                print(f"\r[{bar}] {stage}...".ljust(60), end="", file=sys.stderr, flush=True)
+            return
+        took = time.perf_counter() - self.start
+        if self.tty:
+            if n == len(STAGES):
+                print("\r".ljust(61) + "\r", end="", file=sys.stderr, flush=True)
+        else:
+            print(f"t2a: [{n}/{len(STAGES)}] {stage} {took:.2f} s", file=sys.stderr)
+
+
+def _slug(text: str) -> str:
+    words = "".join(ch.lower() if ch.isalnum() else " " for ch in text).split()
+    return "-".join(words[:6]) or "design"
+
+
+def add_parser(sub: Any) -> None:
+    """Register the design commands."""
+    run = sub.add_parser("run", help="the main job: a sentence to a checked robot plan")
+    run.add_argument("prompt", help='what to build, e.g. "make me a chair"')
+    run.add_argument("--mesh", type=Path, help="use this mesh file instead of generating")
+    run.add_argument("--generator", default="parametric")
+    run.add_argument("--seed", type=int, default=0)
+    run.add_argument("--assigner", default="heuristic", help="heuristic, vlm, rule, random")
+    run.add_argument("--vlm", help="VLM provider for --assigner vlm (gemini, openai, ...)")
+    run.add_argument("--model", help="model name for the provider")
+    run.add_argument("--pitch", type=float, help="cube edge in metres (default 0.10)")
+    run.add_argument("--cubes", type=int, default=10, help="cubes across the largest extent")
+    run.add_argument("--height", type=float, help="real height in metres instead of --cubes")
+    run.add_argument("--cell", type=Path, help="robot cell JSON (t2a.Cell)")
+    run.add_argument("--up", help="up axis of --mesh if not its own (+y, +z, ...)")
+    run.add_argument("--units", help="units of --mesh if not its own (m, cm, mm, inch)")
+    run.add_argument("--no-check", action="store_true", help="skip the robot check")
+    run.add_argument("--simulate", action="store_true", help="also run the pybullet executor")
+    run.add_argument("--force", action="store_true", help="write program.script even if infeasible")
+    run.add_argument("--out", type=Path, help="run folder (default runs/<prompt>)")
+    run.add_argument("--json", action="store_true", help="print a machine-readable summary")
+    run.set_defaults(func=cmd_run)
+
+    fb = sub.add_parser("feedback", help="revise the panels of a run in plain words")
+    fb.add_argument("folder", type=Path)
+    fb.add_argument("text", help='e.g. "I want panels only on the seat"')
+    fb.add_argument("--json", action="store_true")
+    fb.set_defaults(func=cmd_feedback)
+
+    undo = sub.add_parser("undo", help="step a run back to its previous revision")
+    undo.add_argument("folder", type=Path)
+    undo.add_argument("--json", action="store_true")
+    undo.set_defaults(func=cmd_undo)
+
+    sim = sub.add_parser("simulate", help="build a run's plan in the pybullet simulator")
+    sim.add_argument("folder", type=Path)
+    sim.add_argument("--gif", type=Path, help="also write an animation")
+    sim.add_argument("--json", action="store_true")
+    sim.set_defaults(func=cmd_simulate)
+
+    exp = sub.add_parser("export", help="write one of a run's artefacts elsewhere")
+    exp.add_argument("folder", type=Path)
+    exp.add_argument("--format", required=True, choices=["urscript", "json", "csv", "glb"])
+    exp.add_argument("--to", type=Path, help="destination file (default: print or copy here)")
+    exp.add_argument("--force", action="store_true", help="export URScript of an infeasible plan")
+    exp.set_defaults(func=cmd_export)
+
+
+def _report(design: Any, folder: Path, as_json: bool) -> None:
+    summary = {**design.summary(), "folder": str(folder)}
+    if as_json:
+        print(json.dumps(summary, indent=2))
+        return
+    a = design.assignment
+    print(f"{design.prompt}: {summary.get('cubes', 0)} cubes, {summary.get('panels', 0)} panels")
+    print(f"  panels on labels {list(a.labels)} ({', '.join(a.parts) or 'no parts'}) by {a.method}")
+    if design.stability is not None:
+        print(f"  stability: {design.stability.message}")
+    if design.feasibility is not None:
+        print(f"  robot: {design.feasibility.summary().splitlines()[0]}")
+    print(f"  run folder: {folder} (open report.html)")
+
+
+def _infeasible_exit(design: Any, force: bool) -> int:
+    if design.feasible is False:
+        lines = design.feasibility.summary().splitlines()
+        print(
+            "t2a: the robot cannot build this plan: "
+            + "; ".join(line.strip() for line in lines[:4])
+            + ("" if force else " (no program.script written; --force writes it anyway)"),
+            file=sys.stderr,
+        )
+        return EXIT_INFEASIBLE
+    return 0
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    """`t2a run`."""
+    from t2a.models import Cell
+    from t2a.pipeline.design import Design
+
+    options: dict[str, Any] = {
+        "seed": args.seed,
+        "assigner": args.assigner,
+        "cubes": args.cubes,
+        "check_robot": not args.no_check,
+    }
+    for key in ("vlm", "model", "pitch", "height", "up", "units"):
+        if getattr(args, key) is not None:
+            options[key] = getattr(args, key)
+    if args.cell is not None:
+        try:
+            options["cell"] = Cell.model_validate_json(args.cell.read_text(encoding="utf-8"))
+        except OSError as exc:
+            raise T2AError(f"cannot read the cell file {args.cell}: {exc.strerror}") from None
+    progress = _Progress(quiet=args.json)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        if args.mesh is not None:
+            design = Design.from_mesh(args.mesh, args.prompt, progress=progress, **options)
+        else:
+            options["generator"] = args.generator
+            design = Design.from_prompt(args.prompt, progress=progress, **options)
+    for w in caught:
+        print(f"t2a: warning: {w.message}", file=sys.stderr)
+    folder = args.out or Path("runs") / _slug(args.prompt)
+    design.save(folder, force_program=args.force)
+    if args.simulate:
+        _simulate(design, folder, None)
+    _report(design, folder, args.json)
+    return _infeasible_exit(design, args.force)
+
+
+def _load(folder: Path) -> Any:
+    from t2a.pipeline.design import Design
+
+    return Design.load(folder)
+
+
+def cmd_feedback(args: argparse.Namespace) -> int:
+    """`t2a feedback DIR TEXT`."""
+    design = _load(args.folder)
+    design.feedback(args.text)
+    design.save(args.folder)
+    _report(design, args.folder, args.json)
+    return 0
+
+
+def cmd_undo(args: argparse.Namespace) -> int:
+    """`t2a undo DIR`."""
+    design = _load(args.folder)
+    design.undo()
+    design.save(args.folder)
+    _report(design, args.folder, args.json)
+    return 0
+
+
+def _simulate(design: Any, folder: Path, gif: Path | None) -> Any:
+    from t2a.pipeline.simulate import simulate_design
+
+    return simulate_design(design, folder, gif=gif)
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    """`t2a simulate DIR`."""
+    design = _load(args.folder)
+    result = _simulate(design, args.folder, args.gif)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        for key, value in result.items():
+            if not isinstance(value, (list, dict)):
+                print(f"{key}: {value}")
+    return 0
+
+
+_EXPORTS = {
+    "urscript": "program.script",
+    "json": "plan.json",
+    "csv": "components.csv",
+    "glb": "assembly.glb",
+}
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    """`t2a export DIR --format F`."""
+    name = _EXPORTS[args.format]
+    source = args.folder / name
+    if not (args.folder / "design.json").exists():
+        raise T2AError(f"{args.folder} is not a run folder (no design.json); use `t2a run` first")
+    if not source.exists():
+        if args.format != "urscript":
+            raise T2AError(f"{source} is missing; re-run the design")
+        design = _load(args.folder)
+        if design.feasible is False and not args.force:
+            raise T2AError(
+                "this plan failed the robot check, so it has no program.script; "
+                "use --force to export it anyway"
+            )
+        from t2a.pipeline.program import write_program
+
+        write_program(design, source, force=args.force)
+    if args.to is None:
+        if args.format == "glb":
+            print(source)
+        else:
+            sys.stdout.write(source.read_text(encoding="utf-8"))
+        return 0
+    args.to.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(source, args.to)
+    print(args.to)
+    return 0

@@ -1,0 +1,1 @@
+"""The pipeline: `Design` chains the stages and keeps what each produced."""

@@ -1,0 +1,345 @@
+"""`Design`: one object from a sentence (or a mesh) to a checked robot plan.
+
+``Design.from_prompt`` runs generate → normalize → voxelize → label → render →
+assign → plan → check; each stage's result is an attribute and its wall time
+is in ``timings``. ``feedback`` makes the next revision of the assignment (the
+cubes stay, the panels change), ``undo`` steps back, ``save`` writes a run
+folder and ``load`` reads it back to continue the conversation.
+"""
+
+from __future__ import annotations
+
+import html
+import shutil
+import tempfile
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from t2a.errors import PromptError, T2AError
+from t2a.models import AssemblyPlan, Assignment, LabeledFaces, Mesh, VoxelGrid
+from t2a.pipeline.options import DesignOptions
+from t2a.reason.context import Images
+
+__all__ = ["STAGES", "Design", "StageError"]
+
+#: The stages of a run, in order.
+STAGES = (
+    "generate",
+    "normalize",
+    "voxelize",
+    "label",
+    "render",
+    "assign",
+    "plan",
+    "stability",
+    "check",
+)
+
+Progress = Callable[[str, str], None]
+
+
+class StageError(T2AError):
+    """A stage failed; ``stage`` names it and the cause is chained."""
+
+    def __init__(self, stage: str, cause: BaseException) -> None:
+        self.stage = stage
+        super().__init__(f"stage {stage!r} failed: {cause}")
+
+
+def _quiet(stage: str, event: str) -> None:
+    """The default progress callback: says nothing."""
+
+
+class Design:
+    """One run of the pipeline and everything it produced.
+
+    Attributes:
+        prompt: the user's description of the object.
+        options: the `DesignOptions` of the run.
+        mesh: the normalized mesh at build size (build frame, metres).
+        grid: the structural cubes.
+        faces: the labeled exterior faces.
+        images: shaded view and labeled views (`t2a.reason.context.Images`).
+        history: the assignment revisions (`t2a.History`).
+        plan: the `AssemblyPlan` of the current assignment.
+        stability: the static check of the plan.
+        feasibility: the robot check of the plan (None when not run).
+        timings: seconds per stage.
+    """
+
+    def __init__(self, prompt: str, options: DesignOptions) -> None:
+        self.prompt = prompt
+        self.options = options
+        self.mesh: Mesh | None = None
+        self.grid: VoxelGrid | None = None
+        self.faces: LabeledFaces | None = None
+        self.images: Images | None = None
+        self.history: Any = None
+        self.plan: AssemblyPlan | None = None
+        self.stability: Any = None
+        self.feasibility: Any = None
+        self.timings: dict[str, float] = {}
+        self._log_dir = Path(tempfile.mkdtemp(prefix="t2a-vlm-"))
+
+    # --- construction -----------------------------------------------------------------
+    @classmethod
+    def from_prompt(
+        cls, prompt: str, *, progress: Progress | None = None, **options: Any
+    ) -> Design:
+        """Run the whole pipeline from a sentence.
+
+        Args:
+            prompt: what to build ("make me a chair").
+            progress: called with ``(stage, "start" | "done")`` around each stage.
+            **options: `DesignOptions` fields (generator, seed, assigner, vlm,
+                model, pitch, cubes, height, cell, library, ...).
+
+        Raises:
+            PromptError: an empty prompt.
+            StageError: a stage failed; ``.stage`` names it, the cause is chained.
+        """
+        design = cls(_check_prompt(prompt), DesignOptions(**options))
+        design._run(None, progress or _quiet)
+        return design
+
+    @classmethod
+    def from_mesh(
+        cls,
+        path: str | Path,
+        prompt: str,
+        *,
+        progress: Progress | None = None,
+        **options: Any,
+    ) -> Design:
+        """Run the pipeline on a mesh file; ``prompt`` says what the object is."""
+        path = Path(path)
+        opts = DesignOptions(**{**options, "generator": "file", "mesh_file": path.name})
+        design = cls(_check_prompt(prompt), opts)
+        design._run(path, progress or _quiet)
+        return design
+
+    # --- stages -------------------------------------------------------------------------
+    @contextmanager
+    def _stage(self, name: str, progress: Progress) -> Iterator[None]:
+        progress(name, "start")
+        start = time.perf_counter()
+        try:
+            yield
+        except T2AError as exc:
+            if isinstance(exc, StageError):
+                raise
+            raise StageError(name, exc) from exc
+        self.timings[name] = time.perf_counter() - start
+        progress(name, "done")
+
+    def _run(self, mesh_path: Path | None, progress: Progress) -> None:
+        import t2a
+
+        opts = self.options
+        with self._stage("generate", progress):
+            if mesh_path is not None:
+                raw = t2a.load_mesh(mesh_path)
+            else:
+                raw = t2a.generate(
+                    self.prompt, generator=opts.generator, seed=opts.seed, **opts.generator_options
+                )
+        with self._stage("normalize", progress):
+            from t2a.pipeline.scale import fit_mesh
+
+            self.mesh = fit_mesh(
+                raw,
+                pitch=opts.cube_edge,
+                cubes=opts.cubes,
+                height=opts.height,
+                up=opts.up,
+                units=opts.units,
+            )
+        with self._stage("voxelize", progress):
+            self.grid = t2a.voxelize(
+                self.mesh, opts.cube_edge, max_cubes=opts.max_cubes, islands=opts.islands
+            )
+        with self._stage("label", progress):
+            self.faces = t2a.label_faces(self.grid, approach_distance=opts.cell.safe_height)
+        with self._stage("render", progress):
+            self.images = self._render()
+        with self._stage("assign", progress):
+            first = t2a.assign(
+                self.prompt,
+                self.faces,
+                method=opts.assigner,
+                component=opts.component,
+                images=self.images,
+                grid=self.grid,
+                mesh=self.mesh,
+                renderer=opts.renderer,
+                **self._assigner_options(opts.assigner),
+            )
+            self.history = t2a.History(first)
+        self._plan_and_check(progress, replan=False)
+
+    def _render(self) -> Images:
+        import t2a
+
+        assert self.mesh is not None and self.faces is not None
+        size = self.options.image_size
+        views = t2a.render_labels(self.faces, size=size)
+        return Images(
+            view=t2a.render_mesh(self.mesh, size=size), labels=views.images, label_views=views
+        )
+
+    def _assigner_options(self, method: str) -> dict[str, Any]:
+        opts = dict(self.options.assigner_options)
+        if method == "vlm":
+            if self.options.vlm:
+                opts.setdefault("provider", self.options.vlm)
+            if self.options.model:
+                opts.setdefault("model", self.options.model)
+            opts.setdefault("log", self._log_dir / "vlm_log.jsonl")
+        return opts
+
+    def _plan_and_check(self, progress: Progress, *, replan: bool) -> None:
+        import t2a
+
+        assert self.grid is not None and self.faces is not None
+        opts = self.options
+        with self._stage("plan", progress):
+            if replan and self.plan is not None:
+                self.plan = t2a.replan_panels(self.plan, self.grid, self.faces, self.assignment)
+            else:
+                self.plan = t2a.plan_assembly(
+                    self.grid, self.faces, self.assignment, cell=opts.cell, library=opts.library
+                )
+        with self._stage("stability", progress):
+            self.stability = t2a.check_stability(self.plan)
+        if opts.check_robot:
+            with self._stage("check", progress):
+                self.feasibility = t2a.check_plan(self.plan, opts.cell)
+
+    # --- the conversation ----------------------------------------------------------------
+    @property
+    def assignment(self) -> Assignment:
+        """The assignment in force."""
+        if self.history is None:
+            raise T2AError("this design has no assignment yet")
+        current: Assignment = self.history.current
+        return current
+
+    def feedback(self, text: str, *, progress: Progress | None = None) -> Assignment:
+        """Revise the panels after a person's request; the cubes stay as they are.
+
+        Returns:
+            The new revision (also ``design.assignment``); plan and checks are redone.
+        """
+        import t2a
+
+        assert self.faces is not None
+        method = self.assignment.method
+        revised = t2a.feedback(
+            self.assignment,
+            text,
+            self.faces,
+            images=self.images,
+            grid=self.grid,
+            mesh=self.mesh,
+            renderer=self.options.renderer,
+            **self._assigner_options(method),
+        )
+        self.history.push(revised)
+        self._plan_and_check(progress or _quiet, replan=True)
+        return revised
+
+    def undo(self, *, progress: Progress | None = None) -> Assignment:
+        """Step back to the previous revision and re-plan its panels."""
+        self.history.undo()
+        self._plan_and_check(progress or _quiet, replan=True)
+        return self.assignment
+
+    # --- results -------------------------------------------------------------------------
+    @property
+    def feasible(self) -> bool | None:
+        """True when the robot check passed, False when it failed, None when not run."""
+        if self.feasibility is None:
+            return None
+        return bool(self.feasibility.ok)
+
+    def summary(self) -> dict[str, Any]:
+        """The headline numbers of the run, JSON-ready."""
+        out: dict[str, Any] = {"prompt": self.prompt}
+        if self.grid is not None:
+            out["cubes"] = self.grid.count
+        if self.faces is not None:
+            out["labels"] = len(self.faces.labels)
+        if self.history is not None:
+            a = self.assignment
+            out.update(
+                revision=a.revision,
+                method=a.method,
+                panel_labels=list(a.labels),
+                parts=list(a.parts),
+            )
+        if self.plan is not None:
+            out["components"] = len(self.plan.components)
+            out["panels"] = int((self.plan.types == 1).sum())
+        if self.stability is not None:
+            out["stable"] = bool(self.stability.stable)
+        out["feasible"] = self.feasible
+        out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
+        return out
+
+    # --- files ---------------------------------------------------------------------------
+    def save(self, folder: str | Path, *, force_program: bool = False) -> Path:
+        """Write the run folder atomically (see `t2a.pipeline.runfolder`)."""
+        from t2a.pipeline.runfolder import save_design
+
+        return save_design(self, Path(folder), force_program=force_program)
+
+    @classmethod
+    def load(cls, folder: str | Path) -> Design:
+        """Read a run folder back; the conversation can go on from it."""
+        from t2a.pipeline.runfolder import load_design
+
+        return load_design(cls, Path(folder))
+
+    @property
+    def vlm_log(self) -> Path:
+        """Where this design's model exchanges are logged until it is saved."""
+        return self._log_dir / "vlm_log.jsonl"
+
+    def __del__(self) -> None:
+        shutil.rmtree(getattr(self, "_log_dir", ""), ignore_errors=True)
+
+    # --- notebooks -----------------------------------------------------------------------
+    def __repr__(self) -> str:
+        s = self.summary()
+        parts = [f"prompt={self.prompt!r}"]
+        for key in ("cubes", "labels", "panel_labels", "components", "stable", "feasible"):
+            if key in s:
+                parts.append(f"{key}={s[key]!r}")
+        return f"Design({', '.join(parts)})"
+
+    def _repr_html_(self) -> str:
+        from t2a.pipeline.report import data_uri
+
+        s = self.summary()
+        rows = "".join(
+            f"<tr><th style='text-align:left'>{html.escape(str(k))}</th>"
+            f"<td>{html.escape(str(v))}</td></tr>"
+            for k, v in s.items()
+            if k != "timings"
+        )
+        pics = ""
+        if self.images is not None:
+            pics = "".join(
+                f"<img src='{data_uri(png)}' style='width:32%;margin:0.5%' alt='view'>"
+                for png in (self.images.view, *self.images.labels)
+            )
+        return f"<div><div>{pics}</div><table>{rows}</table></div>"
+
+
+def _check_prompt(prompt: str) -> str:
+    if not isinstance(prompt, str) or not prompt.strip():
+        raise PromptError("the prompt is empty; say what to build, e.g. 'make me a chair'")
+    return prompt.strip()

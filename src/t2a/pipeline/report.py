@@ -1,0 +1,184 @@
+"""``report.html``: one self-contained page a person reads (images inlined, no network)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from t2a.pipeline.design import Design
+
+__all__ = ["data_uri", "render_report", "write_report"]
+
+_CSS = """
+body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;margin:2rem auto;max-width:72rem;
+color:#222;padding:0 1rem}
+h1{font-size:1.6rem;margin-bottom:.2rem} h2{font-size:1.2rem;margin-top:2rem;
+border-bottom:1px solid #ddd;padding-bottom:.2rem}
+.pics{display:flex;flex-wrap:wrap;gap:1rem} figure{margin:0;flex:1 1 20rem}
+figure img{width:100%;border:1px solid #eee} figcaption{font-size:.85rem;color:#666}
+table{border-collapse:collapse;margin:.5rem 0} td,th{border:1px solid #ddd;padding:.25rem .6rem;
+text-align:left;vertical-align:top} th{background:#f6f6f6}
+.ok{color:#176d2c;font-weight:600} .bad{color:#b3261e;font-weight:600} .muted{color:#777}
+code{background:#f4f4f4;padding:0 .2rem}
+"""
+
+
+def data_uri(png: bytes) -> str:
+    """A ``data:`` URI of PNG bytes, for inlining pictures."""
+    return "data:image/png;base64," + base64.b64encode(png).decode("ascii")
+
+
+def _e(value: Any) -> str:
+    return html.escape(str(value))
+
+
+def _table(rows: list[tuple[Any, ...]], header: tuple[str, ...]) -> str:
+    head = "".join(f"<th>{_e(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{_e(c)}</td>" for c in row) + "</tr>" for row in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def _verdict(flag: bool | None, yes: str, no: str, unknown: str = "not checked") -> str:
+    if flag is None:
+        return f"<span class='muted'>{_e(unknown)}</span>"
+    return f"<span class='ok'>{_e(yes)}</span>" if flag else f"<span class='bad'>{_e(no)}</span>"
+
+
+def _pictures(design: Design, assembly_png: bytes | None) -> str:
+    figs = []
+    if design.images is not None:
+        figs.append((design.images.view, "shaded view (VLM task 1 input)"))
+        names = (
+            design.images.label_views.views
+            if design.images.label_views is not None
+            else [f"view {i + 1}" for i in range(len(design.images.labels))]
+        )
+        for png, name in zip(design.images.labels, names):
+            figs.append((png, f"labeled faces, {name} (VLM tasks 2 and 3 input)"))
+    if assembly_png:
+        figs.append((assembly_png, "the assembly: cubes and panels"))
+    return (
+        "<div class='pics'>"
+        + "".join(
+            f"<figure><img src='{data_uri(png)}' alt='{_e(cap)}'><figcaption>{_e(cap)}"
+            "</figcaption></figure>"
+            for png, cap in figs
+        )
+        + "</div>"
+    )
+
+
+def _assignment_section(design: Design) -> str:
+    a = design.assignment
+    by = a.method + (f" ({a.provider}, {a.model})" if a.provider else "")
+    out = [
+        f"<p>Panels on labels <b>{_e(', '.join(map(str, a.labels)) or 'none')}</b>"
+        f" for parts <b>{_e(', '.join(a.parts) or '-')}</b>, chosen by <code>{_e(by)}</code>"
+        f" (revision {a.revision}).</p>"
+    ]
+    if a.notes:
+        out.append("<ul>" + "".join(f"<li>{_e(n)}</li>" for n in a.notes) + "</ul>")
+    rows = [
+        (
+            r.revision,
+            r.feedback or "(first assignment)",
+            r.method,
+            ", ".join(map(str, r.labels)) or "none",
+            ", ".join(r.parts) or "-",
+        )
+        for r in design.history.revisions
+    ]
+    out.append("<h3>History</h3>" + _table(rows, ("rev", "request", "by", "labels", "parts")))
+    if a.exchanges:
+        ex = [(x.task, x.reply) for x in a.exchanges]
+        out.append("<h3>Model replies</h3>" + _table(ex, ("task", "raw reply")))
+    return "".join(out)
+
+
+def _faces_section(design: Design) -> str:
+    assert design.faces is not None
+    chosen = set(design.assignment.labels)
+    rows = []
+    for r in sorted(design.faces.regions, key=lambda r: (r.label is None, r.label or 0)):
+        rows.append(
+            (
+                r.label if r.label is not None else "-",
+                r.direction,
+                len(r.faces),
+                f"{r.centroid[2]:.2f}",
+                "panel" if r.label in chosen else "",
+                "" if r.reachable else r.reason,
+            )
+        )
+    return _table(rows, ("label", "faces", "voxel faces", "height (m)", "assigned", "unreachable"))
+
+
+def _stability_section(design: Design) -> str:
+    s = design.stability
+    if s is None:
+        return "<p class='muted'>not checked</p>"
+    lines = [f"<p>{_verdict(s.stable, 'stands', 'does not stand')}: {_e(s.message)}</p>"]
+    if s.overhangs:
+        lines.append(
+            "<p>Overhangs held only by magnets: "
+            + _e("; ".join(str(o.model_dump(mode="json")) for o in s.overhangs[:10]))
+            + "</p>"
+        )
+    return "".join(lines)
+
+
+def _robot_section(design: Design) -> str:
+    f = design.feasibility
+    if f is None:
+        return "<p class='muted'>The robot check was not run.</p>"
+    text = f.summary()
+    verdict = _verdict(f.ok, "the UR20 can build it", "the UR20 cannot build it as planned")
+    return f"<p>{verdict}</p><pre>{_e(text)}</pre>"
+
+
+def render_report(design: Design, folder: Path) -> str:
+    """The HTML text of the report of a design whose run folder is ``folder``."""
+    summary = design.summary()
+    assembly = folder / "assembly.png"
+    bom_file = folder / "bom.json"
+    sim_file = folder / "simulation.json"
+    parts = [
+        "<!doctype html><html lang='en'><head><meta charset='utf-8'>",
+        f"<title>t2a: {_e(design.prompt)}</title><style>{_CSS}</style></head><body>",
+        f"<h1>{_e(design.prompt)}</h1>",
+        f"<p class='muted'>t2a run: {summary.get('cubes', 0)} cubes, "
+        f"{summary.get('panels', 0)} panels, {summary.get('labels', 0)} labeled faces.</p>",
+        _pictures(design, assembly.read_bytes() if assembly.exists() else None),
+        "<h2>Assignment</h2>",
+        _assignment_section(design),
+        "<h2>Labeled faces</h2>",
+        _faces_section(design),
+    ]
+    if bom_file.exists():
+        bom = json.loads(bom_file.read_text(encoding="utf-8"))
+        rows = [(k, v) for k, v in bom.items() if not isinstance(v, (dict, list))]
+        parts += ["<h2>Bill of materials</h2>", _table(rows, ("item", "value"))]
+    parts += ["<h2>Stability</h2>", _stability_section(design)]
+    parts += ["<h2>Robot</h2>", _robot_section(design)]
+    if sim_file.exists():
+        sim = json.loads(sim_file.read_text(encoding="utf-8"))
+        rows = [(k, v) for k, v in sim.items() if not isinstance(v, (dict, list))]
+        parts += ["<h2>Simulation</h2>", _table(rows, ("measure", "value"))]
+    timing_rows = [(k, f"{v:.3f}") for k, v in design.timings.items()]
+    parts += ["<h2>Stage timings</h2>", _table(timing_rows, ("stage", "seconds"))]
+    parts.append("</body></html>")
+    return "\n".join(parts)
+
+
+def write_report(design: Design, folder: Path) -> Path:
+    """Write ``folder/report.html`` atomically and return its path."""
+    path = folder / "report.html"
+    tmp = path.with_suffix(".html.tmp")
+    tmp.write_text(render_report(design, folder), encoding="utf-8")
+    os.replace(tmp, path)
+    return path

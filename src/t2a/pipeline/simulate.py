@@ -1,0 +1,44 @@
+"""`simulate_design`: build a run's checked plan in the pybullet reference executor."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from t2a.errors import FeasibilityError
+
+if TYPE_CHECKING:
+    from t2a.pipeline.design import Design
+
+__all__ = ["simulate_design"]
+
+
+def simulate_design(design: Design, folder: Path, *, gif: Path | None = None) -> dict[str, Any]:
+    """Simulate ``design`` and record the result in ``folder/simulation.json`` and the report.
+
+    Returns:
+        The measurements: ``ok``, ``message`` and the executor's ``stats``
+        (placement errors, settling, real-time factor).
+    """
+    from t2a.pipeline.report import write_report
+    from t2a.plugins import get_executor
+
+    if design.feasibility is None:
+        raise FeasibilityError(
+            "this design skipped the robot check; simulate needs the checked motion "
+            "(run it without --no-check)"
+        )
+    options: dict[str, Any] = {}
+    if gif is not None:
+        options["gif"] = str(gif)
+    report = get_executor("pybullet").execute(
+        design.plan, design.options.cell, design.feasibility, **options
+    )
+    result = {"ok": report.ok, "message": report.message, **report.stats}
+    tmp = folder / "simulation.json.tmp"
+    tmp.write_text(json.dumps(result, indent=2), encoding="utf-8")
+    os.replace(tmp, folder / "simulation.json")
+    write_report(design, folder)
+    return result
