@@ -16,6 +16,9 @@ nav:
   - Rendering: render.md
   - VLM tasks and providers: vlm.md
   - Assigners and feedback: assigners.md
+  - Pipeline and command line: pipeline.md
+  - Evaluation: evaluation.md
+  - Robot and executors: robot.md
   - Performance: performance.md
   - API reference: api.md
   - Changelog: changelog.md
