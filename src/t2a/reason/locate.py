@@ -311,12 +311,14 @@ def _shade(loc: Locator) -> Located:
         return Located((), "nothing wide sits on top of a thin stem")
     lo, hi, r_top = layers
     inside = (d.layers[:, 0] >= lo) & (d.layers[:, 0] <= hi)
-    pool = d.vertical & d.labeled & inside & (d.outward >= 0.3) & (d.radial >= 0.5 * r_top)
+    # Vertical faces that face out, and the upward steps of a stepped (conical) shade.
+    facing = (d.vertical & (d.outward >= 0.3)) | d.up
+    pool = d.labeled & inside & facing & (d.radial >= 0.5 * r_top)
     z0, z1 = d.layer_z[lo] - 0.5 * d.pitch, d.layer_z[hi] + 0.5 * d.pitch
     return _found(
         d,
         np.flatnonzero(pool),
-        f"the outer faces of the wide part on top (from {z0:.2f} to {z1:.2f} m, "
+        f"the outer and upward faces of the wide part on top (from {z0:.2f} to {z1:.2f} m, "
         f"{r_top:.2f} m from the axis) that the thin stem holds up",
     )
 
