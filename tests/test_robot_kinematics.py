@@ -152,3 +152,12 @@ def test_pose_matrix_round_trip(xyz, rv):
     pose = np.array([*xyz, *rv])
     again = pose_to_matrix(matrix_to_pose(pose_to_matrix(pose)))
     np.testing.assert_allclose(again, pose_to_matrix(pose), atol=1e-9)
+
+
+def test_ur20_fk_agrees_with_ur_analytic_ik():
+    """An independent implementation of UR's kinematics, when installed."""
+    peer = pytest.importorskip("ur_analytic_ik")
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q = rng.uniform(-3, 3, 6)
+        np.testing.assert_allclose(_ARM.fk(q), peer.ur20.forward_kinematics(*q), atol=1e-9)

@@ -1,0 +1,155 @@
+"""Where on the plate to build: a search over the structure's position and yaw.
+
+The plan's poses are in the build frame with the structure where the planner
+put it (centred on the plate). `search_placement` tries positions on a grid
+over the plate (keeping the structure's footprint on it) and quarter-turn
+yaws, and counts for each how many components the arm can reach at both
+pre-place and place (IK within the joint limits, every grasp turn tried).
+Candidates are tried nearest first to where the planner put the structure;
+the first that reaches every component wins, else the one that reaches the
+most. Collisions are left to `t2a.check_plan`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from t2a.models import AssemblyPlan, Cell, Component
+from t2a.robot.gripper import grasp_offset, held_size, yaw_indices
+from t2a.robot.kinematics import URArm, matrix_to_pose, pose_to_matrix
+
+__all__ = ["Placement", "apply_placement", "search_placement"]
+
+
+@dataclass(frozen=True)
+class Placement:
+    """A rigid move of the whole structure on the plate.
+
+    Attributes:
+        x, y: translation in the build frame (m).
+        yaw: rotation about the build z axis through the plate centre (rad), applied first.
+        reachable: components reachable at pre-place and place.
+        total: components in the plan.
+        farthest: largest horizontal distance (m) of a target TCP from the base axis.
+    """
+
+    x: float
+    y: float
+    yaw: float
+    reachable: int
+    total: int
+    farthest: float
+
+
+def _move(x: float, y: float, yaw: float) -> np.ndarray:
+    return pose_to_matrix([x, y, 0.0, 0.0, 0.0, yaw])
+
+
+def apply_placement(plan: AssemblyPlan, x: float, y: float, yaw: float) -> AssemblyPlan:
+    """The plan with every component turned by ``yaw`` about z, then moved by ``(x, y)``.
+
+    Poses and approach directions move; ``voxel`` and ``face`` keep naming the
+    grid cell and the grid face they came from.
+    """
+    move = _move(x, y, yaw)
+    comps = []
+    for c in plan.components:
+        pose = matrix_to_pose(move @ pose_to_matrix(c.pose))
+        approach = move[:3, :3] @ c.approach
+        data = {**c.model_dump(), "pose": pose, "approach": approach / np.linalg.norm(approach)}
+        comps.append(Component.model_validate(data))
+    return plan.model_copy(update={"components": tuple(comps)})
+
+
+def _footprint(plan: AssemblyPlan) -> np.ndarray:
+    """(8n, 2) corners of every component box in the build xy plane."""
+    pts = []
+    for c in plan.components:
+        m = pose_to_matrix(c.pose)
+        h = held_size(c.kind, plan.library) / 2
+        corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
+        pts.append((corners @ m[:3, :3].T + m[:3, 3])[:, :2])
+    return np.concatenate(pts) if pts else np.zeros((0, 2))
+
+
+def _score(plan: AssemblyPlan, cell: Cell, arm: URArm, move: np.ndarray) -> tuple[int, float]:
+    base_inv = np.linalg.inv(pose_to_matrix(cell.base_pose))
+    tcp_inv = np.linalg.inv(pose_to_matrix(cell.gripper.tcp))
+    seed = np.asarray(cell.home_q, float)
+    reached, farthest = 0, 0.0
+    for c in plan.components:
+        target = move @ pose_to_matrix(c.pose)
+        back = np.eye(4)
+        back[:3, 3] = -(move[:3, :3] @ c.approach) * cell.safe_height
+        ok = False
+        for k in yaw_indices(c.kind, plan.library):
+            g = grasp_offset(c.kind, plan.library, k)
+            place = base_inv @ target @ g
+            pre = base_inv @ back @ target @ g
+            q = arm.ik(pre @ tcp_inv, seed)
+            if q is not None and arm.ik(place @ tcp_inv, q) is not None:
+                ok = True
+                farthest = max(farthest, float(np.hypot(*place[:2, 3])))
+                seed = q
+                break
+        reached += ok
+    return reached, farthest
+
+
+def search_placement(
+    plan: AssemblyPlan,
+    cell: Cell | None = None,
+    *,
+    arm: URArm | None = None,
+    step: float = 0.1,
+    yaws: Sequence[float] = (0.0, math.pi / 2, math.pi, -math.pi / 2),
+) -> Placement:
+    """The placement on the plate from which the arm reaches the most components.
+
+    Args:
+        plan: the plan (build frame).
+        cell: the cell (default ``plan.cell``); its plate bounds the search.
+        arm: the arm (default ``URArm(cell.robot)``).
+        step: grid spacing of the positions tried (m).
+        yaws: rotations about z tried (rad).
+
+    Returns:
+        The best `Placement`; among equals, the one nearest the plan's own placement.
+    """
+    cell = cell or plan.cell
+    arm = arm or URArm(cell.robot)
+    w, d = cell.plate_size
+    foot = _footprint(plan)
+    candidates = []
+    for yaw in yaws:
+        rot = _move(0.0, 0.0, yaw)[:2, :2]
+        pts = foot @ rot.T
+        lo, hi = (pts.min(axis=0), pts.max(axis=0)) if len(pts) else (np.zeros(2), np.zeros(2))
+        for x in _range(-w / 2 - lo[0], w / 2 - hi[0], step):
+            for y in _range(-d / 2 - lo[1], d / 2 - hi[1], step):
+                candidates.append((abs(x) + abs(y) + 0.1 * abs(yaw), float(x), float(y), yaw))
+    candidates.sort()
+    if not candidates:  # the structure is larger than the plate: stay where it is
+        candidates = [(0.0, 0.0, 0.0, 0.0)]
+    total = len(plan.components)
+    best: Placement | None = None
+    for _, x, y, yaw in candidates:
+        reached, far = _score(plan, cell, arm, _move(x, y, yaw))
+        if best is None or reached > best.reachable:
+            best = Placement(x, y, float(yaw), reached, total, far)
+        if reached == total:
+            break  # nothing farther from where the planner put it can do better
+    assert best is not None
+    return best
+
+
+def _range(lo: float, hi: float, step: float) -> np.ndarray:
+    """Grid values in [lo, hi] that include 0 when it lies inside."""
+    if lo > hi + 1e-12:
+        return np.zeros(0)
+    k_lo, k_hi = math.ceil(lo / step - 1e-9), math.floor(hi / step + 1e-9)
+    return np.arange(k_lo, k_hi + 1) * step
