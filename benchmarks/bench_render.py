@@ -27,6 +27,7 @@ import pybullet as pb
 from scipy import ndimage
 
 import t2a
+from t2a.render import label_buffer
 from t2a.render.api import LABEL_VIEWS
 from t2a.render.camera import fit_camera
 from t2a.render.scene import face_scene
@@ -122,12 +123,12 @@ def compare(title: str, faces, size: int, repeat: int) -> None:
     view = LABEL_VIEWS[0]
 
     seg = tiny.render(view)
-    ids = t2a.render.label_buffer(faces, size=size, view=view)
+    ids = label_buffer(faces, size=size, view=view)
     agree = float(((seg >= 0) == (ids >= 0)).mean())
     print(f"coverage agreement t2a vs TinyRenderer (pixels object/background): {agree:.4f}")
 
     t_tiny = best(lambda: tiny.render(view), repeat)
-    t_ids = best(lambda: t2a.render.label_buffer(faces, size=size, view=view), repeat)
+    t_ids = best(lambda: label_buffer(faces, size=size, view=view), repeat)
     t_view = best(
         lambda: t2a.render_labels(faces, size=size, views=(view,), extra_view=False), repeat
     )

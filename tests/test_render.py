@@ -12,6 +12,7 @@ from scipy import ndimage
 import t2a
 from t2a.models import FaceRegion, LabeledFaces
 from t2a.models.directions import DIRECTIONS, NORMALS
+from t2a.render import label_buffer
 
 
 def labeled_faces(
@@ -76,7 +77,7 @@ def labels_by_direction(faces: LabeledFaces) -> dict[str, list[int]]:
 def check_anchors(faces: LabeledFaces, views: t2a.LabelViews) -> None:
     """Every visible label's anchor lies on its own region; areas match the buffer."""
     for i, name in enumerate(views.views):
-        buf = t2a.render.label_buffer(faces, size=views.size, view=name)
+        buf = label_buffer(faces, size=views.size, view=name)
         counts = np.bincount(buf[buf > 0].ravel(), minlength=max(views.labels, default=0) + 1)
         for p in views.placements[i]:
             assert p.area == counts[p.label]
@@ -191,7 +192,7 @@ def test_unreachable_faces_are_muted_and_unnumbered():
     bottom = [r for r in faces.regions if r.label is None]
     assert len(bottom) == 1
     views = t2a.render_labels(faces, size=256, views=("front-left-below",), extra_view=False)
-    buf = t2a.render.label_buffer(faces, size=256, view="front-left-below")
+    buf = label_buffer(faces, size=256, view="front-left-below")
     img = png_image(views.images[0])
     grey = img[buf == 0]
     assert len(grey) > 500

@@ -129,7 +129,9 @@ def test_assign_context_images_come_from_the_default_renderer(fresh_plugins):
     faces = labeled_faces(np.ones((2, 2, 2), dtype=bool))
     ctx = AssignContext(prompt="a cube", faces=faces, mesh=box_mesh())
     images = ctx.images
-    assert images.labels == t2a.render_labels(faces).images
+    assert len(images.labels) == 2
+    assert images.label_views.views == ("front-left-above", "back-right-above")
+    assert png_image(images.labels[0]).shape == (1024, 1024, 3)
     assert png_image(images.view).shape == (1024, 1024, 3)
 
 

@@ -29,6 +29,7 @@ from t2a.render.scene import FaceScene, box_quads, face_scene, shared_faces
 from t2a.render.shading import (
     boundaries,
     composite,
+    composite8,
     downsample,
     encode_png,
     label_color,
@@ -93,7 +94,7 @@ def _region_buffer(scene: FaceScene, camera: Camera) -> tuple[np.ndarray, np.nda
     """(face index buffer, region index buffer), -1 for background."""
     front = _front_faces(scene, camera)
     xy, depth = camera.project(scene.corners[front])
-    ids = rasterize(xy, depth, camera.width, camera.height).ids
+    ids = rasterize(xy, depth, camera.width, camera.height, with_depth=False).ids
     face = np.where(ids >= 0, front[np.maximum(ids, 0)], -1)
     region = np.where(face >= 0, scene.region[np.maximum(face, 0)], -1)
     return face, region
@@ -107,12 +108,12 @@ def _label_view(scene: FaceScene, camera: Camera, texts: dict[int, str], sizes: 
     shades[muted] = 0.88 + 0.12 * shades[muted]
     colors = label_color(scene.labels)[scene.region] * shades[:, None]
     lines = []
-    face_px = float(np.linalg.norm(scene.corners[0, 1] - scene.corners[0, 0])) * camera.scale
-    if len(scene.corners) and face_px >= 6.0:
+    side = float(np.linalg.norm(scene.corners[0, 1] - scene.corners[0, 0]))
+    if side * camera.scale >= 6.0:  # faint cube edges only where faces are big enough
         lines.append((boundaries(face), (0.0, 0.0, 0.0), 0.16))
     width = max(1, round(camera.width / 512))
     lines.append((thicken(boundaries(region), width), LINE_RGB, 0.92))
-    image = to_image(composite(face, colors, lines))
+    image = to_image(composite8(face, colors, lines))
     anchors = region_anchors(region, len(scene.labels))
     placements = place_labels(region, anchors, texts, sizes=sizes)
     draw_placements(image, placements)
@@ -336,6 +337,7 @@ def render_mesh(
     cos_crease = np.cos(np.radians(40.0))
     jump = 3.0 / camera.scale * ss
     flat_ids = ids.reshape(-1)
+    assert buffers.depth is not None
     flat_z = buffers.depth.reshape(-1)
     edge = np.zeros(ids.size, dtype=bool)
     silhouette = np.zeros(ids.size, dtype=bool)
@@ -428,10 +430,11 @@ def render_boxes(
     facing = NORMALS[direction] @ camera.direction > _FACING
     front = np.flatnonzero(facing & ~shared_faces(lo, hi))
     xy, depth = camera.project(corners[front])
-    ids = rasterize(xy, depth, camera.width, camera.height).ids
+    ids = rasterize(xy, depth, camera.width, camera.height, with_depth=False).ids
     face_rgb = rgb[front // 6] * shade(NORMALS[direction[front]], camera)[:, None]
     lines = []
     if outline:
         lines.append((thicken(boundaries(ids), ss), LINE_RGB, 0.7))
-    img = downsample(composite(ids, face_rgb, lines), ss)
-    return encode_png(to_image(img))
+    if ss == 1:
+        return encode_png(to_image(composite8(ids, face_rgb, lines)))
+    return encode_png(to_image(downsample(composite(ids, face_rgb, lines), ss)))

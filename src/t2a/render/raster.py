@@ -34,11 +34,11 @@ class Buffers:
     Attributes:
         ids: (height, width) int32, index of the visible polygon, -1 for background.
         depth: (height, width) float64 depth of that polygon at the pixel centre
-            (larger nearer the viewer), -inf for background.
+            (larger nearer the viewer), -inf for background; None when not asked for.
     """
 
     ids: np.ndarray
-    depth: np.ndarray
+    depth: np.ndarray | None
 
     @property
     def covered(self) -> np.ndarray:
@@ -89,6 +89,7 @@ def rasterize(
     height: int,
     *,
     chunk: int = CHUNK,
+    with_depth: bool = True,
 ) -> Buffers:
     """Draw convex planar polygons into an ID buffer with exact depth testing.
 
@@ -99,6 +100,7 @@ def rasterize(
         width: image width, pixels.
         height: image height, pixels.
         chunk: fragments per batch (memory bound, not a result change).
+        with_depth: also return the depth buffer (skip it when only ids matter).
 
     Returns:
         The `Buffers`; ``ids`` index the rows of ``xy``. Pixel ``(i, j)`` is
@@ -120,7 +122,7 @@ def rasterize(
         raise RenderError("polygon coordinates must be finite (found NaN or infinity)")
     width, height = int(width), int(height)
     ids = np.full((height, width), -1, dtype=np.int32)
-    zbuf = np.full((height, width), -np.inf)
+    zbuf = np.full((height, width), -np.inf) if with_depth else None
     n = len(xy)
     if n == 0:
         return Buffers(ids, zbuf)
@@ -186,12 +188,12 @@ def rasterize(
         _draw_spans(polys, np.arange(first, last), keys)
         first = last
 
-    hit = keys > 0
-    poly = (keys & ((1 << id_bits) - 1)) - 1
-    flat_ids = ids.reshape(-1)
-    flat_ids[hit] = poly[hit]
-    where = np.flatnonzero(hit)
-    k = np.searchsorted(keep, poly[hit])
+    # Background keys are 0, so the id field decodes to -1 there.
+    ids = ((keys & ((1 << id_bits) - 1)) - 1).astype(np.int32).reshape(height, width)
+    if zbuf is None:
+        return Buffers(ids, None)
+    where = np.flatnonzero(keys)
+    k = np.searchsorted(keep, ids.reshape(-1)[where])
     row, col = np.divmod(where, width)
     zbuf.reshape(-1)[where] = polys.pa[k] * (col + 0.5) + polys.pb[k] * (row + 0.5) + polys.pc[k]
     return Buffers(ids, zbuf)

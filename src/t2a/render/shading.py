@@ -22,6 +22,7 @@ __all__ = [
     "MUTED",
     "boundaries",
     "composite",
+    "composite8",
     "downsample",
     "encode_png",
     "label_color",
@@ -37,7 +38,7 @@ BACKGROUND = np.array([255.0, 255.0, 255.0])
 MUTED = np.array([196.0, 196.0, 196.0])
 
 #: zlib level for PNG output; fixed so that the bytes are reproducible.
-PNG_COMPRESS_LEVEL = 6
+PNG_COMPRESS_LEVEL = 3
 
 
 def light_direction(camera: Camera) -> np.ndarray:
@@ -129,6 +130,20 @@ def composite(
     return img
 
 
+def composite8(
+    ids: np.ndarray,
+    colors: np.ndarray,
+    lines: Sequence[tuple[np.ndarray, tuple[float, float, float], float]] = (),
+) -> np.ndarray:
+    """Like `composite`, straight to 8-bit RGB (for pictures not supersampled)."""
+    table = np.vstack([BACKGROUND[None, :], np.asarray(colors, dtype=float)])
+    img = np.clip(np.rint(table), 0, 255).astype(np.uint8)[ids + 1]
+    for mask, rgb, alpha in lines:
+        mixed = img[mask] * (1.0 - alpha) + np.asarray(rgb, dtype=float) * alpha
+        img[mask] = np.clip(np.rint(mixed), 0, 255).astype(np.uint8)
+    return img
+
+
 def downsample(img: np.ndarray, factor: int) -> np.ndarray:
     """Average ``factor`` x ``factor`` blocks (antialiasing after supersampling)."""
     if factor == 1:
@@ -142,7 +157,9 @@ def downsample(img: np.ndarray, factor: int) -> np.ndarray:
 
 
 def to_image(img: np.ndarray) -> Image.Image:
-    """A Pillow RGB image from a float RGB array in 0-255."""
+    """A Pillow RGB image from an RGB array in 0-255 (float or uint8)."""
+    if img.dtype == np.uint8:
+        return Image.fromarray(img, "RGB")
     return Image.fromarray(np.clip(np.rint(img), 0, 255).astype(np.uint8), "RGB")
 
 
