@@ -138,6 +138,7 @@ PART_WORDS: dict[str, tuple[str, ...]] = {
     "wall": ("wall", "outside", "exterior", "outer wall", "outer surface", "outer side", "body"),
     "bottom": ("bottom", "floor", "inner bottom", "inside bottom", "base plate", "underneath"),
     "rim": ("rim", "edge", "lip", "brim", "top edge"),
+    "lid": ("lid", "cap"),
 }
 
 _SEAT = _p("seat", "seat", True, "the seat carries the sitter and needs a closed flat surface")
@@ -333,6 +334,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         (
             _p("wall", "outer_walls", True, "the walls keep the contents in", "side"),
             _p("bottom", "inner_bottom", True, "the bottom carries the contents", "base"),
+            _p("lid", "lid", True, "a lid closes the box; it needs a closed surface", "top"),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
     ),

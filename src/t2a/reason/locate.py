@@ -304,6 +304,21 @@ def _rim(loc: Locator) -> Located:
     )
 
 
+def _lid(loc: Locator) -> Located:
+    d = loc.d
+    pool = (
+        d.up
+        & d.labeled
+        & (d.width >= 2)
+        & (d.fill > 0.5)
+        & (d.enclosed < 0.5)
+        & (d.z_mid >= d.height - 0.5 * d.pitch)
+    )
+    if not pool.any():
+        return Located((), "the top is open: no broad closed surface at the top")
+    return _found(d, np.flatnonzero(pool), "the broad closed surface at the very top")
+
+
 def _shade(loc: Locator) -> Located:
     d = loc.d
     layers = loc.shade_layers()
@@ -383,6 +398,7 @@ FINDERS: dict[str, Callable[[Locator], Located]] = {
     "outer_walls": _outer_walls,
     "inner_bottom": _inner_bottom,
     "rim": _rim,
+    "lid": _lid,
     "shade": _shade,
     "pole": _pole,
     "lamp_base": _lamp_base,
