@@ -285,3 +285,20 @@ def test_left_right_and_front_are_refused_not_guessed(text):
     grid, faces, a = _design("shelf", "a bookcase")
     with pytest.raises(t2a.AssignmentError, match=r"[Nn]ame the labels"):
         t2a.feedback(a, text, faces, grid=grid)
+
+
+@pytest.mark.parametrize(
+    ("text", "keep"),
+    [
+        ("panel every shelf but the lowest", slice(1, None)),
+        ("all tiers except the top two", slice(None, -2)),
+        ("the shelves, but not the highest", slice(None, -1)),
+        ("I'd prefer the top shelf left empty", slice(None, -1)),
+        ("the lowest two boards and nothing else", slice(None, 2)),
+    ],
+)
+def test_levels_named_without_their_part(text, keep):
+    grid, faces, a = _design("shelf", "a bookcase")
+    levels = sorted(a.labels, key=lambda label: faces.region(label).centroid[2])
+    b = _revise(a, text, faces, grid)
+    assert set(b.labels) == set(levels[keep])

@@ -324,11 +324,32 @@ def _targets(words: list[str], raw: str) -> tuple[list[Target], set[int]]:
             gap = words[end : hits[k + 1][0]]
             if all(w in _NUMBERS or w.isdigit() or w in ("the", "most") for w in gap):
                 continue
-        if k in selectors and words[end : end + 1] in (["one"], ["ones"], ["level"]):
-            # "the top one": a level of the part named before; resolved by parse_request.
-            used.update(range(start, end + 1))
+        tail = words[end : end + 2]
+        count = next(
+            (_NUMBERS.get(w) or int(w) for w in tail[:1] if w in _NUMBERS or w.isdigit()), 1
+        )
+        stop = end + (1 if tail[:1] and (tail[0] in _NUMBERS or tail[0].isdigit()) else 0)
+        if (
+            k in selectors
+            and (stop > end or words[end : end + 1] in (["one"], ["ones"], ["level"]))
+            and (k + 1 >= len(hits) or hits[k + 1][0] > stop + 1)
+        ):
+            # "the top one", "the bottom two": levels of the part named before;
+            # resolved by parse_request.
+            if words[stop : stop + 1] in (["one"], ["ones"], ["level"]):
+                stop += 1
+            used.update(range(start, stop))
+            side: Literal["bottom", "top"] = "top" if canon == "top" else "bottom"
             found.append(
-                (start, Target("part", part="~" + canon, text=" ".join(words[start : end + 1])))
+                (
+                    start,
+                    Target(
+                        "part",
+                        part="~" + canon,
+                        select=Selection(side, count),
+                        text=" ".join(words[start:stop]),
+                    ),
+                )
             )
             continue
         select, first = _selection(words, start, hits, k)
@@ -378,6 +399,53 @@ def _selection(
     return Selection(end_word, count or 1), first
 
 
+def _bare_selection(words: list[str]) -> Selection | None:
+    """A level named without its part ("but the lowest", "the top two")."""
+    end: Literal["bottom", "top", "middle"] | None = None
+    count, nth = 1, None
+    for w in words:
+        if end is None and w in _LOW:
+            end = "bottom"
+        elif end is None and w in _HIGH:
+            end = "top"
+        elif end is None and w in _MIDDLE:
+            end = "middle"
+        elif w in _NUMBERS:
+            count = _NUMBERS[w]
+        elif w.isdigit() and len(w) < 3:
+            count = int(w)
+        elif w in _ORDINALS:
+            nth = _ORDINALS[w]
+    if end is None:
+        return None
+    return Selection(end, count, nth)
+
+
+def _unplaceable(words: list[str]) -> list[str]:
+    """Position words naming a side ("the left side", "front"), not verbs ("left bare")."""
+    odd = []
+    for i, w in enumerate(words):
+        if w not in _UNPLACEABLE:
+            continue
+        before = words[i - 1] if i else ""
+        after = words[i + 1] if i + 1 < len(words) else ""
+        if (
+            w in ("left", "right")
+            and before not in ("the", "on", "to", "at", "its")
+            and after
+            not in (
+                "side",
+                "hand",
+                "half",
+                "end",
+                "one",
+            )
+        ):
+            continue
+        odd.append(w)
+    return sorted(set(odd))
+
+
 def _anaphora(target: Target, last_part: str | None) -> Target:
     """Resolve "the top one" to a level of the part named before (or the part "top")."""
     if target.kind != "part" or not (target.part or "").startswith("~"):
@@ -385,8 +453,7 @@ def _anaphora(target: Target, last_part: str | None) -> Target:
     end = str(target.part)[1:]
     if last_part is None:
         return Target("part", part=end, text=target.text)
-    side: Literal["bottom", "top"] = "top" if end == "top" else "bottom"
-    return Target("part", part=last_part, select=Selection(side), text=target.text)
+    return Target("part", part=last_part, select=target.select, text=target.text)
 
 
 def _op(words: list[str]) -> tuple[Op, bool]:
@@ -433,7 +500,7 @@ def parse_request(text: str) -> Request:
     prev_universal = False
     for mark, clause in _clauses(text):
         words = tokens(clause)
-        odd = sorted(set(words) & _UNPLACEABLE)
+        odd = _unplaceable(words)
         if odd:
             raise AssignmentError(
                 f"I cannot tell {', '.join(repr(w) for w in odd)} on the voxel model in "
@@ -442,6 +509,10 @@ def parse_request(text: str) -> Request:
             )
         targets, used = _targets(words, clause)
         targets = [_anaphora(t, last_part) for t in targets]
+        if not targets and last_part is not None:
+            level = _bare_selection(words)
+            if level is not None:
+                targets = [Target("part", part=last_part, select=level, text=str(level))]
         for t in targets:
             if t.kind == "part" and t.part not in ("top", "bottom"):
                 last_part = t.part
@@ -481,7 +552,8 @@ def parse_request(text: str) -> Request:
             targets = [Target("all", text="every panel")]
         if targets:
             edits.append(Edit(op, tuple(targets), clause))
-            prev_op, prev_universal = op, any(t.kind == "all" for t in targets)
+            prev_op = op
+            prev_universal = any(t.kind == "all" for t in targets) or bool(set(words) & _UNIVERSAL)
         elif explicit and op != "remove":
             raise AssignmentError(
                 f"I understood that you want to {op} panels in {text!r}, but not where. "
