@@ -28,7 +28,6 @@ from t2a.render.raster import rasterize
 from t2a.render.scene import FaceScene, box_quads, face_scene, shared_faces
 from t2a.render.shading import (
     boundaries,
-    composite,
     composite8,
     downsample,
     encode_png,
@@ -94,7 +93,7 @@ def _region_buffer(scene: FaceScene, camera: Camera) -> tuple[np.ndarray, np.nda
     """(face index buffer, region index buffer), -1 for background."""
     front = _front_faces(scene, camera)
     xy, depth = camera.project(scene.corners[front])
-    ids = rasterize(xy, depth, camera.width, camera.height, with_depth=False).ids
+    ids = rasterize(xy, depth, camera.width, camera.height).ids
     face = np.where(ids >= 0, front[np.maximum(ids, 0)], -1)
     region = np.where(face >= 0, scene.region[np.maximum(face, 0)], -1)
     return face, region
@@ -337,8 +336,6 @@ def render_mesh(
     cos_crease = np.cos(np.radians(40.0))
     jump = 3.0 / camera.scale * ss
     flat_ids = ids.reshape(-1)
-    assert buffers.depth is not None
-    flat_z = buffers.depth.reshape(-1)
     edge = np.zeros(ids.size, dtype=bool)
     silhouette = np.zeros(ids.size, dtype=bool)
     w = ids.shape[1]
@@ -355,14 +352,13 @@ def render_mesh(
         silhouette[pix[bg]] = True
         pix, other, ia, ib = pix[~bg], other[~bg], ia[~bg], ib[~bg]
         crease = (normals[ia] * normals[ib]).sum(axis=1) < cos_crease
-        gap = np.abs(flat_z[pix] - flat_z[other]) > jump
+        gap = np.abs(buffers.depth_at(pix) - buffers.depth_at(other)) > jump
         edge[pix[crease | gap]] = True
     lines = [
         (thicken(edge.reshape(ids.shape), ss), LINE_RGB, 0.55),
         (thicken(silhouette.reshape(ids.shape), ss), LINE_RGB, 0.85),
     ]
-    img = downsample(composite(ids, colors, lines), ss)
-    return encode_png(to_image(img))
+    return encode_png(to_image(downsample(composite8(ids, colors, lines), ss)))
 
 
 # --------------------------------------------------------------------------- boxes
@@ -430,11 +426,9 @@ def render_boxes(
     facing = NORMALS[direction] @ camera.direction > _FACING
     front = np.flatnonzero(facing & ~shared_faces(lo, hi))
     xy, depth = camera.project(corners[front])
-    ids = rasterize(xy, depth, camera.width, camera.height, with_depth=False).ids
+    ids = rasterize(xy, depth, camera.width, camera.height).ids
     face_rgb = rgb[front // 6] * shade(NORMALS[direction[front]], camera)[:, None]
     lines = []
     if outline:
         lines.append((thicken(boundaries(ids), ss), LINE_RGB, 0.7))
-    if ss == 1:
-        return encode_png(to_image(composite8(ids, face_rgb, lines)))
-    return encode_png(to_image(downsample(composite(ids, face_rgb, lines), ss)))
+    return encode_png(to_image(downsample(composite8(ids, face_rgb, lines), ss)))

@@ -33,17 +33,34 @@ class Buffers:
 
     Attributes:
         ids: (height, width) int32, index of the visible polygon, -1 for background.
-        depth: (height, width) float64 depth of that polygon at the pixel centre
-            (larger nearer the viewer), -inf for background; None when not asked for.
+        planes: (n, 3) depth plane ``(a, b, c)`` of each input polygon, depth
+            ``a x + b y + c`` at pixel position (x, y); NaN for polygons not drawn.
     """
 
     ids: np.ndarray
-    depth: np.ndarray | None
+    planes: np.ndarray
 
     @property
     def covered(self) -> np.ndarray:
         """(height, width) bool: True where some polygon is visible."""
         return self.ids >= 0
+
+    def depth_at(self, flat: np.ndarray) -> np.ndarray:
+        """Depth (larger nearer) at pixel centres given by flat index ``row * width + col``;
+        -inf on background."""
+        flat = np.asarray(flat, dtype=np.int64)
+        width = self.ids.shape[1]
+        poly = self.ids.reshape(-1)[flat]
+        row, col = np.divmod(flat, width)
+        p = self.planes[np.maximum(poly, 0)]
+        z = p[:, 0] * (col + 0.5) + p[:, 1] * (row + 0.5) + p[:, 2]
+        return np.where(poly >= 0, z, -np.inf)
+
+    @property
+    def depth(self) -> np.ndarray:
+        """(height, width) float64 depth of the visible polygon at each pixel centre
+        (larger nearer the viewer), -inf for background."""
+        return self.depth_at(np.arange(self.ids.size)).reshape(self.ids.shape)
 
 
 def _edges(xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -89,7 +106,6 @@ def rasterize(
     height: int,
     *,
     chunk: int = CHUNK,
-    with_depth: bool = True,
 ) -> Buffers:
     """Draw convex planar polygons into an ID buffer with exact depth testing.
 
@@ -100,7 +116,6 @@ def rasterize(
         width: image width, pixels.
         height: image height, pixels.
         chunk: fragments per batch (memory bound, not a result change).
-        with_depth: also return the depth buffer (skip it when only ids matter).
 
     Returns:
         The `Buffers`; ``ids`` index the rows of ``xy``. Pixel ``(i, j)`` is
@@ -122,10 +137,10 @@ def rasterize(
         raise RenderError("polygon coordinates must be finite (found NaN or infinity)")
     width, height = int(width), int(height)
     ids = np.full((height, width), -1, dtype=np.int32)
-    zbuf = np.full((height, width), -np.inf) if with_depth else None
+    planes = np.full((len(xy), 3), np.nan)
     n = len(xy)
     if n == 0:
-        return Buffers(ids, zbuf)
+        return Buffers(ids, planes)
 
     # Counter-clockwise winding (positive shoelace area) for every polygon.
     x, y = xy[..., 0], xy[..., 1]
@@ -150,7 +165,7 @@ def rasterize(
     offscreen = (hi[:, 0] < 0) | (lo[:, 0] > width - 1) | (hi[:, 1] < 0) | (lo[:, 1] > height - 1)
     keep = np.flatnonzero(ok & (np.abs(area) > 1e-12) & ~offscreen & (bw > 0) & (bh > 0))
     if len(keep) == 0:
-        return Buffers(ids, zbuf)
+        return Buffers(ids, planes)
 
     xy, depth = xy[keep], depth[keep]
     A, B, C = _edges(xy)
@@ -190,13 +205,8 @@ def rasterize(
 
     # Background keys are 0, so the id field decodes to -1 there.
     ids = ((keys & ((1 << id_bits) - 1)) - 1).astype(np.int32).reshape(height, width)
-    if zbuf is None:
-        return Buffers(ids, None)
-    where = np.flatnonzero(keys)
-    k = np.searchsorted(keep, ids.reshape(-1)[where])
-    row, col = np.divmod(where, width)
-    zbuf.reshape(-1)[where] = polys.pa[k] * (col + 0.5) + polys.pb[k] * (row + 0.5) + polys.pc[k]
-    return Buffers(ids, zbuf)
+    planes[keep] = np.stack([polys.pa, polys.pb, polys.pc], axis=1)
+    return Buffers(ids, planes)
 
 
 @dataclass(frozen=True)

@@ -137,7 +137,11 @@ def composite8(
 ) -> np.ndarray:
     """Like `composite`, straight to 8-bit RGB (for pictures not supersampled)."""
     table = np.vstack([BACKGROUND[None, :], np.asarray(colors, dtype=float)])
-    img = np.clip(np.rint(table), 0, 255).astype(np.uint8)[ids + 1]
+    rgba = np.zeros((len(table), 4), dtype=np.uint8)
+    rgba[:, :3] = np.clip(np.rint(table), 0, 255)
+    # Gather 4-byte pixels as one uint32 each: far faster than 3-byte rows.
+    packed = rgba.view(np.uint32).reshape(-1)[ids + 1]
+    img = packed.view(np.uint8).reshape(*ids.shape, 4)[..., :3].copy()
     for mask, rgb, alpha in lines:
         mixed = img[mask] * (1.0 - alpha) + np.asarray(rgb, dtype=float) * alpha
         img[mask] = np.clip(np.rint(mixed), 0, 255).astype(np.uint8)
@@ -145,15 +149,21 @@ def composite8(
 
 
 def downsample(img: np.ndarray, factor: int) -> np.ndarray:
-    """Average ``factor`` x ``factor`` blocks (antialiasing after supersampling)."""
+    """Average ``factor`` x ``factor`` blocks (antialiasing after supersampling).
+
+    8-bit input gives 8-bit output (rounded half up); float input gives float.
+    """
     if factor == 1:
         return img
     h, w = img.shape[0] // factor, img.shape[1] // factor
-    acc = np.zeros((h, w, img.shape[2]), dtype=np.float64)
+    acc = np.zeros((h, w, img.shape[2]), dtype=np.uint32 if img.dtype == np.uint8 else np.float64)
     for oy in range(factor):
         for ox in range(factor):
             acc += img[oy : h * factor : factor, ox : w * factor : factor]
-    return acc / float(factor * factor)
+    n = factor * factor
+    if img.dtype == np.uint8:
+        return ((acc + n // 2) // n).astype(np.uint8)
+    return acc / float(n)
 
 
 def to_image(img: np.ndarray) -> Image.Image:
