@@ -91,3 +91,15 @@ def test_bad_input():
         t2a.assign("  ", faces)
     with pytest.raises(t2a.UnknownBackendError, match="heuristic"):
         t2a.assign("a table", faces, method="oracle")
+
+
+def test_feedback_checks_what_it_revises():
+    grid, faces = build(OBJECTS["table"]())
+    _, other = build(OBJECTS["stool"]())
+    a = t2a.assign("a table", faces, grid=grid)
+    with pytest.raises(t2a.AssignmentError, match="do not have"):
+        t2a.feedback(a, "remove all panels", other)
+    with pytest.raises(t2a.AssignmentError, match="got dict"):
+        t2a.feedback({"labels": [1]}, "remove all panels", faces)
+    with pytest.raises(t2a.AssignmentError, match="LabeledFaces"):
+        t2a.assign("a table", grid)

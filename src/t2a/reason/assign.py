@@ -20,6 +20,13 @@ __all__ = ["assign", "feedback"]
 FALLBACK_REVISER = "heuristic"
 
 
+def _check_faces(faces: Any) -> None:
+    if not isinstance(faces, LabeledFaces):
+        raise AssignmentError(
+            f"assigners need t2a.LabeledFaces (from t2a.label_faces), got {type(faces).__name__}"
+        )
+
+
 def _check(result: Any, faces: LabeledFaces, method: str) -> Assignment:
     if not isinstance(result, Assignment):
         raise AssignmentError(
@@ -71,6 +78,7 @@ def assign(
     """
     if not isinstance(prompt, str) or not prompt.strip():
         raise PromptError("the prompt is empty; describe the object, e.g. 'make me a chair'")
+    _check_faces(faces)
     backend = get_assigner(method)
     context = AssignContext(
         prompt=prompt,
@@ -124,6 +132,17 @@ def feedback(
         raise AssignmentError(
             "the feedback request is empty; say what to change, for example "
             "'panels only on the seat' or 'no panels on the backrest'"
+        )
+    _check_faces(faces)
+    if not isinstance(previous, Assignment):
+        raise AssignmentError(
+            f"feedback revises a t2a.Assignment (from t2a.assign), got {type(previous).__name__}"
+        )
+    stale = sorted(set(previous.labels) - set(faces.labels))
+    if stale:
+        raise AssignmentError(
+            f"the assignment to revise has label(s) {stale} that these faces do not have; "
+            "pass the labeled faces it was made on"
         )
     name = method or previous.method
     backend = get_assigner(name)
