@@ -9,6 +9,7 @@ keep it.
 from __future__ import annotations
 
 import json
+from collections.abc import Iterator
 from typing import Any
 
 from t2a.errors import AssignmentError
@@ -46,7 +47,7 @@ class History:
     def __len__(self) -> int:
         return len(self._revisions)
 
-    def __iter__(self) -> Any:
+    def __iter__(self) -> Iterator[Assignment]:
         return iter(self._revisions)
 
     @property
