@@ -321,8 +321,8 @@ def place_labels(
         anchors: the regions' anchors in this view (`region_anchors`).
         texts: region index -> text, for the regions that get a number.
         sizes: font sizes to try, largest first (`font_sizes`).
-        reach: farthest a callout may sit from its anchor, pixels (default a
-            fifth of the image side).
+        reach: farthest a callout may sit from its anchor, pixels (default
+            15% of the image side).
 
     Returns:
         One `Placement` per visible region in ``texts``, in ``texts`` order.
