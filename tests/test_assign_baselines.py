@@ -77,3 +77,12 @@ def test_random_count_rule():
     assert random_count(10, 0) == 1
     assert random_count(10, 4) == 4
     assert random_count(3, 7) == 3
+
+
+def test_feedback_on_a_baseline_goes_to_the_heuristic_without_its_options():
+    grid, faces = build(OBJECTS["chair"]())
+    a = t2a.assign("a chair", faces, method="random", seed=5)
+    b = t2a.feedback(a, "panels only on the seat", faces, grid=grid, seed=5)
+    assert b.method == "heuristic" and b.revision == 1
+    assert parts_of(faces, b.labels) == {"seat"}
+    assert "random does not revise" in b.notes[0] and "seed" in b.notes[0]

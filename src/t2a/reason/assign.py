@@ -115,7 +115,8 @@ def feedback(
         images: labeled pictures made elsewhere (used by ``vlm``).
         method: the assigner that revises; default ``previous.method``. Methods
             that cannot revise (the ``rule`` and ``random`` baselines) hand the
-            request to ``heuristic``, and the result says so in its notes.
+            request to ``heuristic`` (without their options), and the result
+            says so in its notes.
         grid: the voxel grid behind ``faces``.
         mesh: the normalized mesh.
         renderer: renderer name used when images are needed.
@@ -149,6 +150,9 @@ def feedback(
     handed = None
     if not getattr(backend, "revises", True):
         handed = f"{name} does not revise assignments; the {FALLBACK_REVISER} read the request"
+        if options:
+            handed += f" (the options for {name}, {', '.join(sorted(options))}, do not apply)"
+            options = {}
         name = FALLBACK_REVISER
         backend = get_assigner(name)
     context = AssignContext(
