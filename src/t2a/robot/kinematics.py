@@ -158,7 +158,7 @@ class URArm:
         q_seed: Sequence[float] | np.ndarray | None = None,
         *,
         tol: float = 1e-14,
-        max_iter: int = 60,
+        max_iter: int = 20,
         restarts: bool = True,
     ) -> np.ndarray | None:
         """Joint values (rad) that put ``tool0`` at ``pose`` in the ``base`` frame.
@@ -178,7 +178,9 @@ class URArm:
         goal = self.world_base * target
         seed = None if q_seed is None else np.asarray(q_seed, dtype=float).reshape(6)
         first = seed if seed is not None else np.asarray(_DEFAULT_SEED)
-        q = self._solve(goal, first, tol, max_iter)
+        # from a caller's seed Newton converges in a few steps or not usefully at all;
+        # without one, the closed-form branches are the better start
+        q = self._solve(goal, first, tol, max_iter) if seed is not None or not restarts else None
         if q is not None:
             q = self._into_limits(q, first)
             if q is not None:
