@@ -345,7 +345,7 @@ class _Checker:
                 pose=comp.pose,
                 steps=tuple(steps),
                 grasp_yaw=(k_pick, 0),
-            ), q_above
+            ), q_prev
         k_place, t_pre, t_place, q_pre, approach, length2, speed2, over = placed
         segments += [
             *over,
@@ -558,7 +558,8 @@ def check_plan(
     comps = []
     for i, comp in enumerate(plan.components):
         result, q = checker.component(i, comp, q, picked)
-        picked += comp.s == 1
+        # a failing component is skipped by forced programs: the stack keeps its panel
+        picked += comp.s == 1 and result.ok
         comps.append(result)
     final: tuple[Segment, ...] = ()
     final_ok, final_reason = True, ""
