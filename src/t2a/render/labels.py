@@ -219,20 +219,16 @@ class _Occupancy:
     """Pixels taken by numbers and anchor dots, with fast vectorized box queries.
 
     Queries run on cells of `CELL` x `CELL` pixels (a cell is taken when any of
-    its pixels is), through a summed-area table rebuilt every few dozen
-    insertions, plus an exact test against the boxes added since. Being
-    conservative, a free answer is always truly free.
+    its pixels is) through a summed-area table; being conservative, a free
+    answer is always truly free.
     """
 
-    CELL = 4
-    REBUILD = 32
+    CELL = 2
 
     def __init__(self, shape: tuple[int, int]) -> None:
         self.grid = np.zeros(shape, dtype=bool)
         c = self.CELL
         self.cells = np.zeros((-(-shape[0] // c), -(-shape[1] // c)), dtype=bool)
-        self.recent = np.zeros((self.REBUILD, 4), dtype=np.int64)
-        self.count = 0
         self.rebuild()
 
     def sync(self) -> None:
@@ -251,38 +247,24 @@ class _Occupancy:
         table = np.zeros((hc + 1, wc + 1), dtype=np.int32)
         np.cumsum(np.cumsum(self.cells, axis=0, dtype=np.int32), axis=1, out=table[1:, 1:])
         self.table = table
-        self.count = 0
 
-    def add(self, box: tuple[int, int, int, int]) -> None:
-        """Take the pixels of ``box`` (x0, y0, x1, y1; x1, y1 exclusive)."""
-        x0, y0, x1, y1 = box
+    def take(self, boxes: np.ndarray) -> None:
+        """Take the pixels of (n, 4) boxes ``x0, y0, x1, y1`` (x1, y1 exclusive)."""
         c = self.CELL
-        self.grid[max(0, y0) : max(0, y1), max(0, x0) : max(0, x1)] = True
-        self.cells[max(0, y0) // c : -(-max(0, y1) // c), max(0, x0) // c : -(-max(0, x1) // c)] = (
-            True
-        )
-        self.recent[self.count] = box
-        self.count += 1
-        if self.count >= self.REBUILD:
-            self.rebuild()
+        for x0, y0, x1, y1 in np.asarray(boxes, dtype=np.int64).tolist():
+            self.grid[max(0, y0) : max(0, y1), max(0, x0) : max(0, x1)] = True
+            self.cells[
+                max(0, y0) // c : -(-max(0, y1) // c), max(0, x0) // c : -(-max(0, x1) // c)
+            ] = True
+        self.rebuild()
 
     def free(self, x0: np.ndarray, y0: np.ndarray, x1: np.ndarray, y1: np.ndarray) -> np.ndarray:
-        """True for each box (inside the image) that covers no taken pixel."""
+        """True for each box (clipped to the image) that covers no taken cell."""
         c = self.CELL
+        t = self.table
         cx0, cy0 = x0 // c, y0 // c
         cx1, cy1 = -(-x1 // c), -(-y1 // c)
-        t = self.table
-        ok = (t[cy1, cx1] - t[cy0, cx1] - t[cy1, cx0] + t[cy0, cx0]) == 0
-        if self.count and ok.any():
-            r = self.recent[: self.count]
-            hit = (
-                (x0[:, None] < r[None, :, 2])
-                & (r[None, :, 0] < x1[:, None])
-                & (y0[:, None] < r[None, :, 3])
-                & (r[None, :, 1] < y1[:, None])
-            )
-            ok &= ~hit.any(axis=1)
-        return ok
+        return (t[cy1, cx1] - t[cy0, cx1] - t[cy1, cx0] + t[cy0, cx0]) == 0
 
 
 @lru_cache(maxsize=256)
@@ -367,52 +349,109 @@ def place_labels(
         fallback = [sizes[-1]] + ([last_resort] if last_resort < sizes[-1] else [])
         # Smaller regions first: they have the fewest good spots nearby.
         pending.sort(key=lambda r: (int(anchors.area[r]), r))
+        for size in fallback:
+            found = _callouts(pending, texts, anchors, size, occupied, integral, reach)
+            placed.update(found)
+            pending = [r for r in pending if r not in found]
         for r in pending:
-            for size in fallback:
-                spot = _callout(r, texts[r], anchors, size, occupied, integral, reach)
-                if spot is not None:
-                    placed[r] = spot
-                    break
-            else:
-                ax, ay = (int(v) for v in anchors.anchor[r])
-                placed[r] = Placement(
-                    r, texts[r], (ax, ay), (ax + 0.5, ay + 0.5), None, None, "omitted"
-                )
+            ax, ay = (int(v) for v in anchors.anchor[r])
+            placed[r] = Placement(
+                r, texts[r], (ax, ay), (ax + 0.5, ay + 0.5), None, None, "omitted"
+            )
     return [placed[r] for r in visible]
 
 
-def _callout(
-    r: int,
-    text: str,
+def _callouts(
+    order: list[int],
+    texts: dict[int, str],
     anchors: Anchors,
     size: int,
     occupied: _Occupancy,
     integral: np.ndarray,
     reach: float,
-) -> Placement | None:
+) -> dict[int, Placement]:
+    """Callout spots for the regions in ``order`` (priority order) at one font size.
+
+    Works in rounds, vectorized over all labels still waiting: each picks its
+    best free candidate (nearest, mostly over the background) against the
+    boxes of earlier rounds; in priority order a pick is kept unless it hits
+    a pick kept earlier in the same round. Kept boxes are taken and the rest
+    try again, until every label has a spot or none is free. The first
+    waiting label with a free candidate is always kept, so rounds end.
+    """
     h, w = occupied.grid.shape
-    ax, ay = (int(v) for v in anchors.anchor[r])
-    left, top, right, bottom = _extent(text, size)
-    bw, bh = int(np.ceil(right - left)) + 2, int(np.ceil(bottom - top)) + 2
-    dx, dy, rr = _ring_offsets(bw, bh, int(reach))
-    x0, y0 = ax + dx, ay + dy
-    x1, y1 = x0 + bw, y0 + bh
-    inside = (x0 >= 0) & (y0 >= 0) & (x1 <= w) & (y1 <= h)
-    x0, y0, x1, y1, rr = x0[inside], y0[inside], x1[inside], y1[inside], rr[inside]
-    if len(x0) == 0:
-        return None
-    ok = occupied.free(x0, y0, x1, y1)
-    if not ok.any():
-        return None
-    x0, y0, x1, y1, rr = x0[ok], y0[ok], x1[ok], y1[ok], rr[ok]
-    bg = (integral[y1, x1] - integral[y0, x1] - integral[y1, x0] + integral[y0, x0]) / float(
-        bw * bh
-    )
-    i = int(np.argmin(rr + 3.0 * (1.0 - bg)))
-    box = (int(x0[i]), int(y0[i]), int(x1[i]), int(y1[i]))
-    occupied.add(box)
-    centre = ((box[0] + box[2]) / 2.0, (box[1] + box[3]) / 2.0)
-    return Placement(r, text, (ax, ay), centre, box, size, "callout")
+    found: dict[int, Placement] = {}
+    if not order:
+        return found
+    # Every label's candidate boxes and their static cost (distance, background),
+    # padded to one (labels, candidates) table; only freeness changes by round.
+    groups: dict[tuple[int, int], list[int]] = {}
+    for i, r in enumerate(order):
+        left, top, right, bottom = _extent(texts[r], size)
+        key = (int(np.ceil(right - left)) + 2, int(np.ceil(bottom - top)) + 2)
+        groups.setdefault(key, []).append(i)
+    k = max(len(_ring_offsets(bw, bh, int(reach))[0]) for bw, bh in groups)
+    boxes = np.zeros((len(order), k, 4), dtype=np.int64)
+    cost = np.full((len(order), k), np.inf)
+    for (bw, bh), members in groups.items():
+        dx, dy, rr = _ring_offsets(bw, bh, int(reach))
+        n = len(dx)
+        anchor = anchors.anchor[[order[i] for i in members]]
+        x0 = anchor[:, :1] + dx[None, :]
+        y0 = anchor[:, 1:] + dy[None, :]
+        x1, y1 = x0 + bw, y0 + bh
+        inside = (x0 >= 0) & (y0 >= 0) & (x1 <= w) & (y1 <= h)
+        cx0, cy0, cx1, cy1 = (
+            np.clip(x0, 0, w),
+            np.clip(y0, 0, h),
+            np.clip(x1, 0, w),
+            np.clip(y1, 0, h),
+        )
+        bg = (
+            integral[cy1, cx1] - integral[cy0, cx1] - integral[cy1, cx0] + integral[cy0, cx0]
+        ) / float(bw * bh)
+        rows = np.asarray(members)
+        boxes[rows, :n] = np.stack([cx0, cy0, cx1, cy1], axis=2)
+        cost[rows, :n] = np.where(inside, rr[None, :] + 3.0 * (1.0 - bg), np.inf)
+
+    waiting = np.arange(len(order))
+    while len(waiting):
+        bx = boxes[waiting]
+        free = occupied.free(bx[..., 0], bx[..., 1], bx[..., 2], bx[..., 3])
+        live = np.where(free, cost[waiting], np.inf)
+        pick = np.argmin(live, axis=1)
+        rows = np.arange(len(waiting))
+        has = np.isfinite(live[rows, pick])
+        chosen = bx[rows, pick].tolist()
+        kept = np.zeros((len(waiting), 4), dtype=np.int64)
+        n_kept = 0
+        retry: list[int] = []
+        for i in np.flatnonzero(has).tolist():
+            box: list[int] = chosen[i]
+            q = kept[:n_kept]
+            if (
+                n_kept
+                and (
+                    (box[0] < q[:, 2])
+                    & (q[:, 0] < box[2])
+                    & (box[1] < q[:, 3])
+                    & (q[:, 1] < box[3])
+                ).any()
+            ):
+                retry.append(int(waiting[i]))
+                continue
+            kept[n_kept] = box
+            n_kept += 1
+            r = order[int(waiting[i])]
+            ax, ay = (int(v) for v in anchors.anchor[r])
+            bx0, by0, bx1, by1 = box
+            centre = ((bx0 + bx1) / 2.0, (by0 + by1) / 2.0)
+            found[r] = Placement(
+                r, texts[r], (ax, ay), centre, (bx0, by0, bx1, by1), size, "callout"
+            )
+        occupied.take(kept[:n_kept])
+        waiting = np.asarray(retry, dtype=np.int64)
+    return found
 
 
 def draw_placements(image: Image.Image, placements: list[Placement]) -> None:
