@@ -166,3 +166,20 @@ def test_speed_scales_the_build_time():
     fast = check_plan(plan, speed=1.0).total_time
     assert fast < slow
     assert math.isfinite(fast)
+
+
+def test_placing_from_below_is_an_unsupported_step():
+    plan = block_plan(1, 1, 1, top_panels=False)
+    cube = plan.components[0]
+    under = Component(
+        kind="panel",
+        t=1,
+        s=1,
+        pose=[*cube.pose[:2], -0.0025, np.pi, 0, 0],
+        approach=[0, 0, 1],
+        voxel=(0, 0, 0),
+        face="-z",
+    )
+    rep = check_plan(plan.model_copy(update={"components": (cube, under)}))
+    ((index, step),) = rep.failures()
+    assert index == 1 and step.step == "pre_place" and "from below" in step.reason

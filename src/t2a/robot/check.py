@@ -249,6 +249,15 @@ class _Checker:
                 return self._fail_all(i, comp, "above_pick", "the S1 panel stack is empty"), q_prev
             source[2, 3] -= picked * lib.panel_thickness
         target = pose_to_matrix(comp.pose)
+        if comp.approach[2] > 0.5:
+            return self._fail_all(
+                i,
+                comp,
+                "pre_place",
+                f"the approach {np.round(comp.approach, 3).tolist()} comes up from below; the "
+                "gripper places only from above or from the side (leave downward faces out)",
+                tcp=self.tcp_base(target),
+            ), q_prev
         up = np.eye(4)
         up[2, 3] = cell.safe_height
         back = np.eye(4)
