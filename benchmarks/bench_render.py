@@ -1,6 +1,6 @@
 """Benchmark: both labeled views of ~2,000 regions / ~20,000 faces vs pybullet TinyRenderer.
 
-Run: ``python benchmarks/bench_render.py [--size 1024] [--repeat 3]``
+Run: ``python benchmarks/bench_render.py [--size 1024] [--repeat 3] [--wall]``
 
 The object is a voxel terrain (smoothed random heights) labelled by
 `t2a.label_faces`. Measured side by side in one process, best of
@@ -45,12 +45,21 @@ def terrain_faces(n: int = 84, levels: int = 12, sigma: float = 3.0, seed: int =
 
 
 def best(fn, repeat: int) -> float:
+    """Best of ``repeat`` runs, in CPU seconds of this process (``--wall`` for wall time).
+
+    CPU time is what the code costs; on a machine shared with other jobs the
+    wall clock mostly measures the queue.
+    """
+    clock = time.perf_counter if WALL else time.process_time
     times = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = clock()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(clock() - t0)
     return min(times)
+
+
+WALL = False
 
 
 class Tiny:
@@ -153,7 +162,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=1024)
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--wall", action="store_true", help="time by wall clock, not CPU time")
     args = parser.parse_args()
+    global WALL
+    WALL = args.wall
+    print(f"timing: best of {args.repeat}, {'wall-clock' if WALL else 'CPU'} seconds")
     size, repeat = args.size, args.repeat
 
     compare("voxel terrain (the issue's size)", terrain_faces(), size, repeat)
