@@ -207,7 +207,7 @@ def render_labels(
             front-left-above and back-right-above, which together show both sides.
         extra_view: when some label shows in none of ``views``, add the view
             (from `EXTRA_VIEWS`) that shows most of them, if any does.
-        font_size: largest font size in pixels (default about size / 38).
+        font_size: largest font size in pixels (default about size / 32).
         margin: blank border on each side, as a fraction of ``size``.
 
     Returns:
