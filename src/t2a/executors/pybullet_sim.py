@@ -395,11 +395,6 @@ def _contacts(
     results: dict[int, dict[str, Any]],
 ) -> None:
     p = world.p
-    names = {world.plate: "plate", world.feeder: "S0 feeder"}
-    if world.stack is not None:
-        names[world.stack] = "S1 stack"
-    for ci, body in placed.items():
-        names[body] = f"component {ci}"
     movers = [(world.robot, "robot")]
     if held_body is not None:
         movers.append((held_body, "held part"))
@@ -408,6 +403,10 @@ def _contacts(
             other = c[2]
             if other == world.robot or other == held_body or c[8] > -tol:
                 continue
+            names = {world.plate: "plate", world.feeder: "S0 feeder"}
+            if world.stack is not None:
+                names[world.stack] = "S1 stack"
+            names.update({b: f"component {ci}" for ci, b in placed.items()})
             where = who
             if body == world.robot:
                 where = p.getJointInfo(world.robot, c[3])[12].decode() if c[3] >= 0 else "base"
