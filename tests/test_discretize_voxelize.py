@@ -9,12 +9,13 @@ import pytest
 import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
 from scipy import ndimage
 
 import t2a
 from discretize_shapes import box, box_between, chair, cup, l_shape, with_parts
 from t2a.discretize import as_mesh
-from t2a.models import Mesh
+from t2a.models import DIRECTIONS, NORMALS, Mesh
 
 
 def quiet_voxelize(mesh, pitch, **options):
@@ -332,3 +333,64 @@ def test_a_double_sided_sheet_on_a_grid_plane_is_one_cube_thick():
     # the sheet lies between layers 1 and 2: it fills one of them, not both
     assert grid.occupancy[:, :, 1].all()
     assert grid.occupancy[:, :, 2].sum() == 4  # only the stand
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    cells=st.tuples(*[st.integers(1, 7)] * 3),
+    pitch=st.sampled_from([0.1, 0.05, 0.03, 0.125, 0.07]),
+    shift=st.tuples(*[st.floats(-10, 10)] * 3),
+    subdivide=st.booleans(),
+)
+def test_any_whole_pitch_box_anywhere_becomes_exactly_its_cubes(cells, pitch, shift, subdivide):
+    solid = box(np.array(cells) * pitch, centre=shift)
+    if subdivide:
+        solid = solid.subdivide()
+    grid = quiet_voxelize(t2a.normalize(solid), pitch)
+    assert grid.shape == cells
+    assert grid.count == int(np.prod(cells))
+    assert grid.origin[2] == pytest.approx(pitch / 2)
+
+
+def voxel_surface(occupancy: np.ndarray, pitch: float, flip: bool = False) -> trimesh.Trimesh:
+    """The exact exterior surface of ``occupancy`` as a triangle mesh (outward winding)."""
+    grid = t2a.VoxelGrid(occupancy=occupancy, origin=[0, 0, 0], pitch=pitch)
+    quads = []
+    for region in t2a.label_faces(grid).regions:
+        d = DIRECTIONS.index(region.direction)
+        axis, normal = d // 2, NORMALS[d]
+        u, v = [a for a in range(3) if a != axis]
+        if np.cross(np.eye(3)[u], np.eye(3)[v]) @ normal < 0:
+            u, v = v, u
+        for cell in region.faces:
+            c = pitch * (cell + 0.5 * normal)
+            du, dv = 0.5 * pitch * np.eye(3)[u], 0.5 * pitch * np.eye(3)[v]
+            quads.append([c - du - dv, c + du - dv, c + du + dv, c - du + dv])
+    q = np.array(quads).reshape(-1, 3)
+    n = np.arange(0, len(q), 4)[:, None]
+    faces = np.concatenate([n + np.array([0, 1, 2]), n + np.array([0, 2, 3])])
+    if flip:
+        faces = faces[:, ::-1]
+    return trimesh.Trimesh(q, faces, process=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    occupancy=arrays(bool, st.tuples(*[st.integers(1, 6)] * 3)),
+    flip=st.booleans(),
+)
+def test_the_surface_of_any_cube_structure_voxelizes_back_to_it(occupancy, flip):
+    if not occupancy[:, :, 0].any():
+        return
+    solid = ndimage.binary_fill_holes(occupancy)
+    labels, _ = ndimage.label(solid, structure=ndimage.generate_binary_structure(3, 1))
+    grounded = [label for label in np.unique(labels[:, :, 0]) if label]
+    sizes = [(labels == label).sum() for label in grounded]
+    expected = labels == grounded[int(np.argmax(sizes))]
+    mesh = t2a.normalize(voxel_surface(expected, 0.1, flip=flip))
+    grid = quiet_voxelize(mesh, 0.1)
+    nonempty = [
+        np.flatnonzero(expected.any(axis=tuple(b for b in range(3) if b != a))) for a in range(3)
+    ]
+    crop = tuple(slice(i[0], i[-1] + 1) for i in nonempty)
+    assert np.array_equal(grid.occupancy, expected[crop])

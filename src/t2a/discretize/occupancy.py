@@ -1,19 +1,29 @@
 """Surface occupancy: which grid cells the mesh surface passes through, and their parts.
 
 A cell is occupied when a surface sample (see `t2a.discretize.sampling`) falls
-inside it; samples are at most a third of the pitch apart, so any piece of surface
-that crosses a cell over more than about 0.4 pitch marks it, and a
+inside it. Samples are at most a third of the pitch apart, so any piece of
+surface that crosses a cell over more than about 0.4 pitch marks it, and a
 sheet of any thickness (a 1 cm tabletop, a lampshade shell) marks at least one
 layer.
 
 Faces that lie exactly on a grid plane (a box whose sides are whole multiples
 of the pitch) touch two cells, one on each side. Such a face marks no new cell
-when either side is already occupied by other samples; otherwise it goes to the
-side whose far neighbour along the face normal is marked by the surface while
-the other side's is not (the solid side of a slab), and, when that does not
-decide, to the side its triangles' normals point away from (their summed sign;
-the lower side on a tie). Every such decision is taken once per pair of cells,
-so a double-sided sheet is not made two cells thick.
+when either side is already occupied by other samples. Otherwise, with both
+sides of every such face and all other marked cells taken as walls, it goes
+
+1. away from the side that touches the outside (the empty cells connected to
+   the exterior of the grid), when only one side does. A side that has lost
+   every pair it was in is then known to be empty and
+   stops being a wall, so the outside reaches further in (down a tunnel) in
+   the next round;
+2. else to the side its triangles' normals point away from (one vote per
+   triangle, whatever its number of samples);
+3. else (a double-sided sheet: no vote) to the side whose next cell along the
+   axis is marked while the other's is not, and failing that the lower side.
+
+Every decision is taken once per pair of cells, so a double-sided sheet is not
+made two cells thick, and the winding matters only when the shape cannot
+tell.
 """
 
 from __future__ import annotations
@@ -21,6 +31,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from t2a.discretize.convert import Triangles
 from t2a.discretize.placement import TOLERANCE, GridPlacement
@@ -194,24 +205,91 @@ def _resolve_plane_faces(
 
     free = ~decided
     if free.any():
-        marked = occupied.copy()
-        marked[p_low[free]] = True
-        marked[p_high[free]] = True
-        coord_low = (p_low // p_step) % shape[p_axis]
-        coord_high = coord_low + 1
-        has_beyond_low = coord_low > 0
-        has_beyond_high = coord_high < shape[p_axis] - 1
-        beyond_low = np.zeros(len(pairs), dtype=bool)
-        beyond_high = np.zeros(len(pairs), dtype=bool)
-        beyond_low[has_beyond_low] = marked[(p_low - p_step)[has_beyond_low]]
-        beyond_high[has_beyond_high] = marked[(p_high + p_step)[has_beyond_high]]
-        geometric_high = beyond_high & ~beyond_low
-        geometric_low = beyond_low & ~beyond_high
-        winding_high = ~geometric_low & ~geometric_high & (vote < 0)
-        pick_high = pick_high | (free & (geometric_high | winding_high))
+        walls = occupied.copy()
+        walls[p_low[free]] = True
+        walls[p_high[free]] = True
+        done, by_outside = _decide_by_outside(walls, occupied, p_low, p_high, free, tuple(shape))
+        pick_high |= by_outside
+        rest = free & ~done
+        # 2. the winding of the triangles (one vote per triangle)
+        pick_high |= rest & (vote < 0)
+        # 3. a double-sided sheet (no vote): the side whose next cell along the
+        #    axis is marked while the other's is not (the solid side of a slab)
+        tie = rest & (vote == 0)
+        if tie.any():
+            coord_low = (p_low // p_step) % shape[p_axis]
+            has_low = coord_low > 0
+            has_high = coord_low + 1 < shape[p_axis] - 1
+            beyond_low = np.zeros(len(pairs), dtype=bool)
+            beyond_high = np.zeros(len(pairs), dtype=bool)
+            beyond_low[has_low] = walls[(p_low - p_step)[has_low]]
+            beyond_high[has_high] = walls[(p_high + p_step)[has_high]]
+            pick_high |= tie & beyond_high & ~beyond_low
     chosen_pair = np.where(pick_high, p_high, p_low)
     occupied[chosen_pair] = True
     return chosen_pair[inverse]
+
+
+#: Most rounds of `_decide_by_outside` (each one labels the grid once).
+OUTSIDE_ROUNDS = 8
+
+
+def _decide_by_outside(
+    walls: np.ndarray,
+    occupied: np.ndarray,
+    p_low: np.ndarray,
+    p_high: np.ndarray,
+    free: np.ndarray,
+    shape: tuple[int, ...],
+) -> tuple[np.ndarray, np.ndarray]:
+    """Decide free pairs by which side touches the outside; returns (decided, pick high).
+
+    A side touches the outside when a face-neighbour is outside the grid or an
+    empty cell connected to the grid's exterior, with every marked cell and
+    both sides of every undecided pair taken as walls. A pair where exactly one
+    side touches it goes to the other side. A cell that has lost every pair it
+    was in is then known to be empty: it stops being a wall, which lets the
+    outside reach further in (down a tunnel) in the next round.
+    """
+    done = np.zeros(len(p_low), dtype=bool)
+    pick_high = np.zeros(len(p_low), dtype=bool)
+    for _ in range(OUTSIDE_ROUNDS):
+        outer = _touches_outside(walls.reshape(shape)).ravel()
+        out_low, out_high = outer[p_low], outer[p_high]
+        open_pair = free & ~done
+        new_high = open_pair & out_low & ~out_high
+        new_low = open_pair & out_high & ~out_low
+        if not (new_high | new_low).any():
+            break
+        done |= new_high | new_low
+        pick_high |= new_high
+        kept = np.zeros(len(walls), dtype=bool)
+        pending = free & ~done
+        kept[p_low[pending]] = True
+        kept[p_high[pending]] = True
+        kept[p_high[done & pick_high]] = True
+        kept[p_low[done & ~pick_high]] = True
+        walls &= occupied | kept
+    return done, pick_high
+
+
+def _touches_outside(walls: np.ndarray) -> np.ndarray:
+    """Bool grid: cells with a face-neighbour outside the grid or in the outside region.
+
+    The outside region is the set of cells not in ``walls`` connected through
+    shared faces to the exterior of the grid.
+    """
+    free = np.pad(~walls, 1, constant_values=True)
+    labels, _ = ndimage.label(free, structure=ndimage.generate_binary_structure(3, 1))
+    outside = labels == labels[0, 0, 0]
+    inner = (slice(1, -1),) * 3
+    touch = np.zeros(walls.shape, dtype=bool)
+    for axis in range(3):
+        for step in (-1, 1):
+            index = list(inner)
+            index[axis] = slice(1 + step, outside.shape[axis] - 1 + step)
+            touch |= outside[tuple(index)]
+    return touch
 
 
 def _majority_part(
