@@ -105,3 +105,15 @@ def test_fitted_cameras_keep_z_up_and_every_point_in_the_picture(d, size):
     assert abs(float(cam.up @ cam.direction)) < 1e-9
     if abs(cam.direction[2]) < 0.99:
         assert cam.up[2] > 0 and abs(cam.right[2]) < 1e-9
+
+
+def test_small_batches_give_the_same_buffer():
+    rng = np.random.default_rng(5)
+    centre = rng.uniform(0, 64, (30, 1, 2))
+    angle = np.sort(rng.uniform(0, 2 * np.pi, (30, 4)), axis=1)[:, :, None]
+    xy = centre + 20 * np.concatenate([np.cos(angle), np.sin(angle)], axis=2)
+    depth = rng.uniform(0, 1, (30, 1)) + 0.01 * xy[..., 0]
+    a = rasterize(xy, depth, 64, 64)
+    b = rasterize(xy, depth, 64, 64, chunk=7)
+    assert (a.ids == b.ids).all()
+    assert np.array_equal(a.depth, b.depth)

@@ -200,7 +200,7 @@ def rasterize(
     while first < len(ends):
         base = ends[first - 1] if first else 0
         last = max(first + 1, int(np.searchsorted(ends, base + chunk, side="right")))
-        _draw_spans(polys, np.arange(first, last), keys)
+        _draw_spans(polys, np.arange(first, last), keys, chunk)
         first = last
 
     # Background keys are 0, so the id field decodes to -1 there.
@@ -232,7 +232,7 @@ class _Polys:
     height: int
 
 
-def _draw_spans(polys: _Polys, members: np.ndarray, keys: np.ndarray) -> None:
+def _draw_spans(polys: _Polys, members: np.ndarray, keys: np.ndarray, chunk: int) -> None:
     """Rasterize polygons row by row: each row's covered span from the edge equations."""
     rows = polys.y1[members] - polys.y0[members] + 1
     poly = np.repeat(members, rows)
@@ -257,14 +257,22 @@ def _draw_spans(polys: _Polys, members: np.ndarray, keys: np.ndarray) -> None:
     keep = length > 0
     poly, py, start, length = poly[keep], py[keep], start[keep].astype(np.int64), length[keep]
     # Per row: first pixel, depth there, depth step per pixel, polygon tag.
-    pa = polys.pa[poly] * polys.scale
+    step = polys.pa[poly] * polys.scale
     z0 = polys.pa[poly] * (start + 0.5) + polys.pb[poly] * (py + 0.5) + polys.pc[poly] - polys.zmin
     z0 *= polys.scale
-    local = np.arange(int(length.sum()), dtype=np.int64) - np.repeat(
-        np.cumsum(length) - length, length
-    )
-    pix = np.repeat(py * polys.width + start, length) + local
-    z = np.repeat(z0, length) + np.repeat(pa, length) * local
-    np.clip(z, 0.0, polys.levels, out=z)
-    key = (z.astype(np.int64) << polys.id_bits) | np.repeat(polys.tag[poly], length)
-    np.maximum.at(keys, pix, key)
+    first_pix = py * polys.width + start
+    tag = polys.tag[poly]
+    # Batches of rows holding about `chunk` fragments (a huge polygon too).
+    ends = np.cumsum(length)
+    r0 = 0
+    while r0 < len(length):
+        base = ends[r0 - 1] if r0 else 0
+        r1 = max(r0 + 1, int(np.searchsorted(ends, base + chunk, side="right")))
+        n = length[r0:r1]
+        local = np.arange(int(n.sum()), dtype=np.int64) - np.repeat(np.cumsum(n) - n, n)
+        pix = np.repeat(first_pix[r0:r1], n) + local
+        z = np.repeat(z0[r0:r1], n) + np.repeat(step[r0:r1], n) * local
+        np.clip(z, 0.0, polys.levels, out=z)
+        key = (z.astype(np.int64) << polys.id_bits) | np.repeat(tag[r0:r1], n)
+        np.maximum.at(keys, pix, key)
+        r0 = r1
