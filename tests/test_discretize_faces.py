@@ -181,6 +181,8 @@ def test_options_are_recorded_and_checked():
     assert "label_order" in faces.options
     with pytest.raises(t2a.DiscretizationError, match="approach_distance"):
         t2a.label_faces(grid, approach_distance=-1)
+    with pytest.raises(t2a.DiscretizationError, match="approach_distance"):
+        t2a.label_faces(grid, approach_distance="far")  # type: ignore[arg-type]
     with pytest.raises(t2a.DiscretizationError, match="blocked_fraction"):
         t2a.label_faces(grid, blocked_fraction=1.5)
     with pytest.raises(t2a.DiscretizationError, match="no cube"):

@@ -85,11 +85,13 @@ def label_faces(
         raise DiscretizationError(
             f"label_faces needs a t2a.VoxelGrid (from t2a.voxelize), got {type(grid).__name__}"
         )
-    if not (math.isfinite(approach_distance) and approach_distance >= 0):
+    distance = _number(approach_distance)
+    if not (math.isfinite(distance) and distance >= 0):
         raise DiscretizationError(
             f"approach_distance must be a length in metres >= 0, got {approach_distance!r}"
         )
-    if not (0 <= blocked_fraction < 1):
+    fraction = _number(blocked_fraction)
+    if not (0 <= fraction < 1):
         raise DiscretizationError(f"blocked_fraction must be in [0, 1), got {blocked_fraction!r}")
     occ = np.asarray(grid.occupancy)
     if not occ.any():
@@ -97,7 +99,7 @@ def label_faces(
 
     pitch = grid.pitch
     origin = np.asarray(grid.origin)
-    steps = approach_steps(pitch, approach_distance)
+    steps = approach_steps(pitch, distance)
     voids = np.pad(enclosed_voids(occ), 1)
     part_names = grid.part_names
     voxel_part = grid.voxel_part if grid.voxel_part is not None and part_names else None
@@ -131,7 +133,7 @@ def label_faces(
         reason = np.where(
             enclosed,
             1,
-            np.where(direction == "-z", 2, np.where(share > blocked_fraction, 3, 0)),
+            np.where(direction == "-z", 2, np.where(share > fraction, 3, 0)),
         )
         batches.append(
             {
@@ -200,12 +202,20 @@ def label_faces(
         origin=origin,
         grid_shape=grid.shape,
         options={
-            "approach_distance": float(approach_distance),
+            "approach_distance": distance,
             "approach_steps": steps,
-            "blocked_fraction": float(blocked_fraction),
+            "blocked_fraction": fraction,
             "label_order": _ORDER_TEXT,
         },
     )
+
+
+def _number(value: Any) -> float:
+    """``value`` as a float, NaN when it is not a number (so range checks fail)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
 
 
 @contextmanager
