@@ -148,8 +148,8 @@ def _stroke(size: int) -> int:
 class _Glyph:
     """One character pre-rendered at one size: outline and fill masks, metrics."""
 
-    fill: Image.Image
-    outline: Image.Image
+    fill: np.ndarray
+    outline: np.ndarray
     left: int
     top: int
     advance: float
@@ -180,7 +180,7 @@ def _glyphs(size: int) -> dict[str, _Glyph]:
                 stroke_width=width,
                 stroke_fill=255,
             )
-            masks.append(mask)
+            masks.append(np.asarray(mask, dtype=np.uint8))
         out[ch] = _Glyph(masks[0], masks[1], left, top, float(font.getlength(ch)))
     return out
 
@@ -201,8 +201,8 @@ def _extent(text: str, size: int) -> tuple[float, float, float, float]:
     for ch in text:
         g = glyphs[ch]
         x = round(pen) + g.left
-        left, right = min(left, x), max(right, x + g.outline.width)
-        top, bottom = min(top, g.top), max(bottom, g.top + g.outline.height)
+        left, right = min(left, x), max(right, x + g.outline.shape[1])
+        top, bottom = min(top, g.top), max(bottom, g.top + g.outline.shape[0])
         pen += g.advance
     return float(left), float(top), float(right), float(bottom)
 
@@ -473,33 +473,57 @@ def draw_placements(image: Image.Image, placements: list[Placement]) -> None:
         ax, ay = p.anchor[0] + 0.5, p.anchor[1] + 0.5
         rad = max(2.0, (p.font_size or 12) / 6.0)
         draw.ellipse([ax - rad, ay - rad, ax + rad, ay + rad], fill=LEADER_RGB, outline=STROKE_RGB)
-    texts = [p for p in placements if p.font_size is not None]
-    for layer in ("outline", "fill"):
-        for p in texts:
-            size = int(p.font_size or 0)
-            left, top, right, bottom = _extent(p.text, size)
-            x = p.center[0] - (left + right) / 2.0
-            y = p.center[1] - (top + bottom) / 2.0
-            if not _pasteable(p.text):
-                if layer == "fill":
-                    draw.text(
-                        (x, y),
-                        p.text,
-                        font=_font(size),
-                        fill=TEXT_RGB,
-                        anchor="ls",
-                        stroke_width=_stroke(size),
-                        stroke_fill=STROKE_RGB,
-                    )
-                continue
-            glyphs = _glyphs(size)
-            pen = 0.0
-            ox, oy = round(x), round(y)
-            for ch in p.text:
-                g = glyphs[ch]
-                at = (ox + round(pen) + g.left, oy + g.top)
-                if layer == "outline":
-                    image.paste(STROKE_RGB, at, g.outline)
-                else:
-                    image.paste(TEXT_RGB, at, g.fill)
-                pen += g.advance
+    # Numbers: every glyph's outline and fill coverage gathered into two
+    # full-image layers, then blended once (white outline, black fill).
+    h, w = image.height, image.width
+    outline = np.zeros((h, w), dtype=np.uint8)
+    fill = np.zeros((h, w), dtype=np.uint8)
+    typeset = []
+    for p in placements:
+        if p.font_size is None:
+            continue
+        size = int(p.font_size)
+        left, top, right, bottom = _extent(p.text, size)
+        x = p.center[0] - (left + right) / 2.0
+        y = p.center[1] - (top + bottom) / 2.0
+        if not _pasteable(p.text):
+            typeset.append((x, y, p.text, size))
+            continue
+        glyphs = _glyphs(size)
+        pen = 0.0
+        ox, oy = round(x), round(y)
+        for ch in p.text:
+            g = glyphs[ch]
+            _max_into(outline, g.outline, ox + round(pen) + g.left, oy + g.top)
+            _max_into(fill, g.fill, ox + round(pen) + g.left, oy + g.top)
+            pen += g.advance
+    if outline.any():
+        rgb = np.asarray(image, dtype=np.uint8).copy()
+        for layer, color in ((outline, STROKE_RGB), (fill, TEXT_RGB)):
+            rows, cols = np.nonzero(layer)
+            a = layer[rows, cols].astype(np.float64)[:, None] / 255.0
+            mixed = rgb[rows, cols] * (1.0 - a) + np.asarray(color, dtype=np.float64) * a
+            rgb[rows, cols] = np.clip(np.rint(mixed), 0, 255).astype(np.uint8)
+        image.paste(Image.fromarray(rgb, "RGB"), (0, 0))
+    for x, y, text, size in typeset:
+        draw.text(
+            (x, y),
+            text,
+            font=_font(size),
+            fill=TEXT_RGB,
+            anchor="ls",
+            stroke_width=_stroke(size),
+            stroke_fill=STROKE_RGB,
+        )
+
+
+def _max_into(layer: np.ndarray, mask: np.ndarray, x: int, y: int) -> None:
+    """``layer[y:, x:] = max(layer, mask)`` over the mask's extent, clipped to the layer."""
+    h, w = layer.shape
+    mh, mw = mask.shape
+    x0, y0 = max(0, x), max(0, y)
+    x1, y1 = min(w, x + mw), min(h, y + mh)
+    if x0 >= x1 or y0 >= y1:
+        return
+    view = layer[y0:y1, x0:x1]
+    np.maximum(view, mask[y0 - y : y1 - y, x0 - x : x1 - x], out=view)
