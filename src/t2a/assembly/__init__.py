@@ -8,12 +8,47 @@
 - `bill_of_materials` (`t2a.assembly.bom`) and the files of `t2a.assembly.export`.
 """
 
+from t2a.assembly.bom import BillOfMaterials, bill_of_materials
+from t2a.assembly.export import (
+    assembly_scene,
+    components_csv,
+    export_plan,
+    load_plan,
+    plan_json,
+    render_assembly,
+    save_assembly_glb,
+    save_components_csv,
+    save_plan,
+)
 from t2a.assembly.sequence import plan_assembly, replan_panels
+from t2a.assembly.stability import (
+    ConnectionLoad,
+    Overhang,
+    StabilityReport,
+    StepCheck,
+    check_stability,
+)
 from t2a.assembly.verify import Violation, verify_sequence
 
 __all__ = [
+    "BillOfMaterials",
+    "ConnectionLoad",
+    "Overhang",
+    "StabilityReport",
+    "StepCheck",
     "Violation",
+    "assembly_scene",
+    "bill_of_materials",
+    "check_stability",
+    "components_csv",
+    "export_plan",
+    "load_plan",
     "plan_assembly",
+    "plan_json",
+    "render_assembly",
     "replan_panels",
+    "save_assembly_glb",
+    "save_components_csv",
+    "save_plan",
     "verify_sequence",
 ]

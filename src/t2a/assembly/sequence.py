@@ -39,7 +39,7 @@ from t2a.assembly.components import (
     make_component,
     panel_approach,
 )
-from t2a.assembly.corridor import CUBE, PANEL, World, corridor_blockers
+from t2a.assembly.corridor import CUBE, PANEL, Blockers, World, corridor_blockers
 from t2a.errors import AssignmentError, PlanError
 from t2a.models import (
     DIRECTIONS,
@@ -310,6 +310,7 @@ def _schedule_panels(
     block_of_cube: np.ndarray,
     blocker_cube: dict[int, list[int]],
     must_precede: dict[int, list[int]],
+    after_cubes: dict[int, list[int]] | None = None,
 ) -> list[tuple[int, int]]:
     """Interleave panels with the cube order: ``[(0, cube_rank) | (1, panel), ...]``."""
     panels_of: dict[int, list[int]] = {}
@@ -334,11 +335,17 @@ def _schedule_panels(
                 seq.append((1, top))
                 state[top] = 3
 
+    later = after_cubes or {}
+    placed = -1
+
     def can_wait_for(p: int) -> bool:
-        """True while a panel that ``p`` would block still waits for its cube."""
-        return any(state[q] == 0 for q in must_precede.get(p, ()))
+        """True while something ``p`` would block is still to come."""
+        return any(state[q] == 0 for q in must_precede.get(p, ())) or any(
+            c > placed for c in later.get(p, ())
+        )
 
     for r in range(n_cubes):
+        placed = r
         for p in blocker_cube.get(r, ()):
             if state[p] == 1:
                 emit(p)  # the next cube would block it: now or never
@@ -430,7 +437,14 @@ def _assemble(
             blocker_cube.setdefault(index, []).append(mover)
         elif kind == PANEL:
             must_precede.setdefault(index, []).append(mover)
-    seq = _schedule_panels(n_cubes, cube_rank_of_panel, cubes.blocks, blocker_cube, must_precede)
+    seq = _schedule_panels(
+        n_cubes,
+        cube_rank_of_panel,
+        cubes.blocks,
+        blocker_cube,
+        must_precede,
+        _panels_after_cubes(ctx, cubes, world),
+    )
     centres = grid.origin + pitch * cubes.cells + np.array([0.0, 0.0, ctx.z_shift])
     components: list[Component] = []
     down = CUBE_APPROACH
@@ -474,12 +488,17 @@ def _assemble(
 
 
 def _cube_backs(cells: np.ndarray, ctx: _Context) -> np.ndarray:
-    """Approach of each cube (index against it): down, or sideways when down is blocked."""
+    """Approach of each cube (index against it): down, or sideways when down is blocked.
+
+    Down is blocked by a cube placed earlier (a part hanging from above). A
+    sideways corridor must then be free of earlier cubes, the plate and every
+    panel of the plan (panels are ordered later and might go on first).
+    """
     lib = ctx.library
     world = World(
         cells,
-        np.zeros((0, 3), np.int64),
-        np.zeros(0, np.int64),
+        ctx.panel_cells,
+        ctx.panel_dirs,
         plate_layer=ctx.plate_layer,
         pitch=float(ctx.grid.pitch),
         thickness=float(lib.panel_thickness),
@@ -488,17 +507,34 @@ def _cube_backs(cells: np.ndarray, ctx: _Context) -> np.ndarray:
     h = float(ctx.cell.safe_height)
     n = len(cells)
     backs = np.full(n, UP, np.int64)
+
+    def blocked(hits: Blockers, rank: np.ndarray) -> np.ndarray:
+        return (hits.kind != CUBE) | (hits.index < rank[hits.mover])
+
     hits = corridor_blockers(world, cells, backs, np.zeros(n, bool), h)
-    blocked = np.zeros(n, bool)
-    early = hits.index < hits.mover  # world index == build rank
-    blocked[hits.mover[early & (hits.index >= 0)]] = True
-    for i in np.flatnonzero(blocked).tolist():
+    stuck = np.zeros(n, bool)
+    by_cube = (hits.kind == CUBE) & (hits.index < hits.mover)
+    stuck[hits.mover[by_cube]] = True
+    for i in np.flatnonzero(stuck).tolist():
         for back in (0, 1, 2, 3):
             one = corridor_blockers(world, cells[i : i + 1], np.array([back]), np.zeros(1, bool), h)
-            if not ((one.index >= 0) & (one.index < i)).any() and not (one.index < 0).any():
+            if not blocked(one, np.array([i])).any():
                 backs[i] = back
                 break
     return backs
+
+
+def _panels_after_cubes(ctx: _Context, cubes: _CubeOrder, world: World) -> dict[int, list[int]]:
+    """Panel -> ranks of the cubes whose approach corridor it lies in (it should wait)."""
+    n = len(cubes.cells)
+    hits = corridor_blockers(
+        world, cubes.cells, cubes.backs, np.zeros(n, bool), ctx.cell.safe_height
+    )
+    out: dict[int, list[int]] = {}
+    sel = hits.kind == PANEL
+    for mover, index in zip(hits.mover[sel].tolist(), hits.index[sel].tolist()):
+        out.setdefault(index, []).append(mover)
+    return out
 
 
 def _same_layer_precedence(

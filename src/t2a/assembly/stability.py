@@ -1,0 +1,640 @@
+"""`check_stability`: does the structure stand, with what margin, and while it is built?
+
+A static check as a linear program (scipy's HiGHS, no commercial solver).
+Each component is a rigid body loaded by gravity at its centre. Bodies meet
+in **connections**, each a contact square with four corner points:
+
+- cube on plate: compression only at each corner, friction ``μ N``
+  (the plate has no magnets);
+- cube–cube and cube–panel faces: magnets. A corner may pull with at most a
+  quarter of ``magnet_force`` (so a face resists prying off one edge with
+  half of it), and the face resists sliding with ``magnet_shear + μ N``
+  (``N`` the net compression; tension lowers it) in any direction within an
+  inscribed diamond, and twisting with that force times the mean distance
+  from the centre of the square (0.383 × its side).
+
+The program finds the smallest **utilization** ``u`` (the fraction of every
+magnet capacity in use at the worst connection) for which the forces balance
+every body. Because every other constraint is homogeneous, the structure
+withstands gravity times ``1 / u`` — the **margin** (infinite when it stands on
+compression and friction alone). It is stable when ``u <= 1``; when no forces
+balance at all, it would tip over its footprint on the plate whatever the
+magnets hold. The LP is built once with `scipy.sparse`; the intermediate
+states of the build (after each layer, or after every step) are sub-problems
+of it, selected by rows and columns.
+
+**Overhangs** are cubes with no column of cubes under them down to the plate:
+they hold only by magnets, and are named whatever the margin.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from pydantic import ConfigDict, Field
+from scipy import ndimage, sparse
+from scipy.optimize import linprog
+
+from t2a.assembly.components import panel_matrix
+from t2a.errors import PlanError
+from t2a.models import DIRECTIONS, NORMALS, AssemblyPlan
+from t2a.models._base import T2AModel
+
+__all__ = [
+    "GRAVITY",
+    "ConnectionLoad",
+    "Overhang",
+    "StabilityReport",
+    "StepCheck",
+    "check_stability",
+]
+
+#: Standard gravity, m/s².
+GRAVITY = 9.81
+
+_STEP = NORMALS.astype(np.int64)
+#: Per connection: net normal force N (compression positive), the corner-force
+#: imbalances Pa, Pb (moments over the half sides), shears Sa, Sb, torsion T.
+#: Four corners that each pull with at most F/4 hold exactly when
+#: |Pa| <= N + F and |Pb| <= N + F.
+_NVAR = 6
+_TORSION_ARM = 0.383  # mean distance from the centre of a square, in sides
+
+
+class ConnectionLoad(T2AModel):
+    """How hard one magnet connection works in the solution found."""
+
+    first: int = Field(description="build step of the component the force comes from")
+    second: int = Field(description="build step of the component it holds")
+    voxels: tuple[tuple[int, int, int], tuple[int, int, int]]
+    kind: Literal["cube-cube", "cube-panel"]
+    mode: Literal["tension", "shear", "torsion"]
+    utilization: float = Field(description="fraction of the connection's capacity in use")
+
+
+class Overhang(T2AModel):
+    """Face-connected cubes with no column of cubes under them down to the plate."""
+
+    steps: tuple[int, ...]
+    voxels: tuple[tuple[int, int, int], ...]
+
+
+class StepCheck(T2AModel):
+    """The stability of the structure built up to and including ``step``."""
+
+    model_config = ConfigDict(
+        frozen=True, extra="forbid", validate_default=True, ser_json_inf_nan="strings"
+    )
+
+    step: int
+    layer: int
+    stable: bool
+    margin: float = Field(description="gravity factor withstood; inf needs no magnet; 0 tips")
+    exact: bool = Field(description="False: the margin is a lower bound (reduced program)")
+
+
+class StabilityReport(T2AModel):
+    """The static check of a plan: the finished structure and its build states."""
+
+    model_config = ConfigDict(
+        frozen=True, extra="forbid", validate_default=True, ser_json_inf_nan="strings"
+    )
+
+    stable: bool = Field(description="the finished structure stands (margin >= 1)")
+    margin: float = Field(
+        description="gravity factor the finished structure withstands (inf: no magnet "
+        "needed; 0: no equilibrium, it tips over)"
+    )
+    exact: bool = Field(
+        description="the margin is the optimum over every connection (False: a lower bound "
+        "from the reduced program, for plans over ``exact_limit`` components)"
+    )
+    weakest: ConnectionLoad | None = Field(
+        default=None, description="the connection that limits the margin, if any magnet works"
+    )
+    overhangs: tuple[Overhang, ...] = ()
+    checks: tuple[StepCheck, ...] = Field(default=(), description="build states checked")
+    first_unstable_step: int | None = Field(
+        default=None, description="first build step found unstable (the finished one included)"
+    )
+    message: str
+
+
+@dataclass
+class _Problem:
+    """The full LP; sub-problems select bodies and connections placed by a step."""
+
+    a_eq: sparse.csr_matrix  # (6 bodies, vars)
+    b_eq: np.ndarray
+    a_ub: sparse.csr_matrix  # (rows, vars)
+    row_conn: np.ndarray  # connection of each inequality row
+    lower: np.ndarray  # variable lower bounds (without u)
+    conn_step: np.ndarray  # step at which each connection exists
+    essential: np.ndarray  # kept in the reduced program (see `_essential`)
+    first: np.ndarray  # body index of A (-1 plate)
+    second: np.ndarray
+    magnet: np.ndarray  # bool per connection
+    radius: np.ndarray  # torsion arm per connection
+    panel: np.ndarray  # bool: the connection holds a panel
+    n_bodies: int
+    plate_layer: int
+
+
+def _connections(plan: AssemblyPlan) -> tuple[np.ndarray, ...]:
+    """(first, second, axis direction, centre, half sizes a/b, is_panel) of each connection."""
+    lib = plan.library
+    e = lib.cube_edge
+    comps = plan.components
+    types = plan.types
+    voxels = np.array([c.voxel for c in comps], dtype=np.int64).reshape(-1, 3)
+    centres = plan.coordinates[:, :3]
+    cubes = np.flatnonzero(types == 0)
+    panels = np.flatnonzero(types == 1)
+    cube_vox = voxels[cubes]
+    # look cubes up by voxel
+    lo = cube_vox.min(axis=0) - 1
+    dims = cube_vox.max(axis=0) - lo + 2
+    index = np.full(tuple(dims), -1, np.int64)
+    index[tuple((cube_vox - lo).T)] = cubes
+    firsts, seconds, dirs, mids, half_a, half_b, holds_panel = [], [], [], [], [], [], []
+    for d in (0, 2, 4):
+        nb = index[tuple((cube_vox + _STEP[d] - lo).T)]
+        ok = nb >= 0
+        a, b = cubes[ok], nb[ok]
+        firsts.append(a)
+        seconds.append(b)
+        dirs.append(np.full(len(a), d))
+        mids.append((centres[a] + centres[b]) / 2)
+        half_a.append(np.full(len(a), e / 2))
+        half_b.append(np.full(len(a), e / 2))
+        holds_panel.append(np.zeros(len(a), bool))
+    # plate under the lowest layer
+    kp = int(np.median(cube_vox[:, 2] - np.round((centres[cubes, 2] - e / 2) / e)))
+    base = cubes[cube_vox[:, 2] == kp]
+    firsts.append(np.full(len(base), -1))
+    seconds.append(base)
+    dirs.append(np.full(len(base), 4))
+    mids.append(centres[base] - [0.0, 0.0, e / 2])
+    half_a.append(np.full(len(base), e / 2))
+    half_b.append(np.full(len(base), e / 2))
+    holds_panel.append(np.zeros(len(base), bool))
+    # panels on their cubes
+    if len(panels):
+        pdir = np.array([DIRECTIONS.index(comps[i].face) for i in panels])
+        own = index[tuple((voxels[panels] - lo).T)]
+        if (own < 0).any():
+            i = int(panels[np.flatnonzero(own < 0)[0]])
+            raise PlanError(
+                f"the panel at step {i} covers voxel {comps[i].voxel}, which has no cube; "
+                f"run t2a.verify_sequence(plan) to see what is wrong with the plan"
+            )
+        firsts.append(own)
+        seconds.append(panels)
+        dirs.append(pdir)
+        mids.append(centres[own] + NORMALS[pdir] * e / 2)
+        w, h = lib.panel_size
+        ext = np.stack([np.abs(panel_matrix(d)) @ [w / 2, h / 2, 0.0] for d in range(6)])
+        axes_a = (pdir // 2 + 1) % 3
+        axes_b = (pdir // 2 + 2) % 3
+        half_a.append(ext[pdir, axes_a])
+        half_b.append(ext[pdir, axes_b])
+        holds_panel.append(np.ones(len(panels), bool))
+    return (
+        np.concatenate(firsts),
+        np.concatenate(seconds),
+        np.concatenate(dirs),
+        np.concatenate(mids),
+        np.concatenate(half_a),
+        np.concatenate(half_b),
+        np.concatenate(holds_panel),
+        np.array([kp]),
+    )
+
+
+def _build(plan: AssemblyPlan, gravity: float) -> _Problem:
+    lib = plan.library
+    n = len(plan.components)
+    centres = plan.coordinates[:, :3]
+    first, second, dirs, mid, ha, hb, holds_panel, kp = _connections(plan)
+    nc = len(first)
+    axis = dirs // 2
+    normal = NORMALS[dirs]  # from first to second
+    ea = np.eye(3)[(axis + 1) % 3]
+    eb = np.eye(3)[(axis + 2) % 3]
+    # force (3), point (3) and pure moment (3) of each of the 6 variables
+    force = np.zeros((nc, _NVAR, 3))
+    force[:, 0] = normal
+    force[:, 3] = ea
+    force[:, 4] = eb
+    point = np.broadcast_to(mid[:, None, :], (nc, _NVAR, 3))
+    pure_moment = np.zeros((nc, _NVAR, 3))
+    pure_moment[:, 1] = ha[:, None] * np.cross(ea, normal)
+    pure_moment[:, 2] = hb[:, None] * np.cross(eb, normal)
+    pure_moment[:, 5] = normal
+    rows, cols, vals = [], [], []
+    var = np.arange(nc * _NVAR).reshape(nc, _NVAR)
+    for body, sign in ((second, 1.0), (first, -1.0)):
+        real = body >= 0
+        b = body[real]
+        f = sign * force[real]
+        moment = np.cross(point[real] - centres[b][:, None, :], f) + sign * pure_moment[real]
+        wrench = np.concatenate([f, moment], axis=2)  # (k, 7, 6)
+        r = 6 * b[:, None, None] + np.arange(6)[None, None, :]
+        c = np.broadcast_to(var[real][:, :, None], wrench.shape)
+        r = np.broadcast_to(r, wrench.shape)
+        keep = np.abs(wrench) > 1e-15
+        rows.append(r[keep])
+        cols.append(c[keep])
+        vals.append(wrench[keep])
+    n_var = nc * _NVAR
+    a_eq = sparse.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+        shape=(6 * n, n_var + 1),
+    )
+    mass = np.where(plan.types == 0, lib.cube_mass, lib.panel_mass)
+    b_eq = np.zeros(6 * n)
+    b_eq[2::6] = mass * gravity
+    # inequalities
+    mu, fm, fs = lib.friction, lib.magnet_force, lib.magnet_shear
+    magnet = first >= 0
+    radius = _TORSION_ARM * (ha + hb)
+    u = n_var
+    r_rows, r_cols, r_vals, r_conn = [], [], [], []
+    row = 0
+
+    def add(conn: np.ndarray, entries: list[tuple[np.ndarray, Any]]) -> None:
+        nonlocal row
+        k = len(conn)
+        ids = row + np.arange(k)
+        for col, val in entries:
+            r_rows.append(ids)
+            r_cols.append(col)
+            r_vals.append(np.broadcast_to(val, (k,)).astype(float))
+        r_conn.append(conn)
+        row += k
+
+    all_idx = np.arange(nc)
+    for j in (1, 2):  # corner forces: |Pa|, |Pb| <= N + Fm u (plate: <= N)
+        for sign in (1.0, -1.0):
+            add(
+                all_idx,
+                [
+                    (var[:, j], sign),
+                    (var[:, 0], -1.0),
+                    (np.full(nc, u), np.where(magnet, -fm, 0.0)),
+                ],
+            )
+    for sa, sb in ((1, 1), (1, -1), (-1, 1), (-1, -1)):  # shear diamond
+        entries: list[tuple[np.ndarray, Any]] = [
+            (var[:, 3], float(sa)),
+            (var[:, 4], float(sb)),
+            (var[:, 0], -mu),
+        ]
+        entries.append((np.full(nc, u), np.where(magnet, -fs, 0.0)))
+        add(all_idx, entries)
+    for sign in (1.0, -1.0):  # torsion
+        entries = [(var[:, 5], sign), (var[:, 0], -mu * radius)]
+        entries.append((np.full(nc, u), np.where(magnet, -fs * radius, 0.0)))
+        add(all_idx, entries)
+    a_ub = sparse.csr_matrix(
+        (np.concatenate(r_vals), (np.concatenate(r_rows), np.concatenate(r_cols))),
+        shape=(row, n_var + 1),
+    )
+    lower = np.full((nc, _NVAR), -np.inf)
+    lower[~magnet, 0] = 0.0  # the plate only pushes
+    return _Problem(
+        a_eq=a_eq,
+        b_eq=b_eq,
+        a_ub=a_ub,
+        row_conn=np.concatenate(r_conn),
+        lower=lower.ravel(),
+        conn_step=np.maximum(first, second),
+        essential=_essential(plan, first, second, dirs, holds_panel, int(kp[0])),
+        first=first,
+        second=second,
+        magnet=magnet,
+        radius=radius,
+        panel=holds_panel,
+        n_bodies=n,
+        plate_layer=int(kp[0]),
+    )
+
+
+@dataclass
+class _Solution:
+    feasible: bool
+    utilization: float
+    x: np.ndarray | None
+    conns: np.ndarray
+    critical: np.ndarray | None = None  # per connection: how much it limits u (duals)
+
+
+def _essential(
+    plan: AssemblyPlan,
+    first: np.ndarray,
+    second: np.ndarray,
+    dirs: np.ndarray,
+    holds_panel: np.ndarray,
+    plate_layer: int,
+) -> np.ndarray:
+    """Connections of the reduced program: all but side faces between column cubes.
+
+    Dropping a connection means asking it to carry nothing, which it always
+    can: a force distribution found without it is one of the real structure.
+    So the reduced program proves stability with a margin that is a lower
+    bound of the true one. It keeps the plate, every vertical face, every
+    panel, and every side face that touches a cube with no column under it
+    (the load paths of overhangs), which leaves columns nearly determinate.
+    """
+    hanging = np.zeros(len(plan.components), bool)
+    for o in _overhangs(plan, plate_layer):
+        hanging[list(o.steps)] = True
+    side = (first >= 0) & ~holds_panel & (dirs != 4)
+    touches = hanging[np.maximum(first, 0)] | hanging[second]
+    return ~side | touches
+
+
+def _solve(
+    prob: _Problem, step: int, *, reduced: bool = False, method: str = "highs-ipm"
+) -> _Solution:
+    """The LP of the structure built up to ``step`` (inclusive)."""
+    keep = prob.conn_step <= step
+    if reduced:
+        keep &= prob.essential
+    conns = np.flatnonzero(keep)
+    n_var = len(prob.first) * _NVAR
+    var_cols = (conns[:, None] * _NVAR + np.arange(_NVAR)).ravel()
+    cols = np.concatenate([var_cols, [n_var]])
+    body_rows = np.arange(6 * (step + 1))
+    a_eq = prob.a_eq[body_rows][:, cols]
+    rows = np.flatnonzero(keep[prob.row_conn])
+    a_ub = prob.a_ub[rows][:, cols]
+    lower = np.concatenate([prob.lower[var_cols], [0.0]])
+    bounds = np.column_stack([lower, np.full(len(cols), np.inf)])
+    c = np.zeros(len(cols))
+    c[-1] = 1.0
+    res = linprog(
+        c,
+        A_ub=a_ub,
+        b_ub=np.zeros(a_ub.shape[0]),
+        A_eq=a_eq,
+        b_eq=prob.b_eq[body_rows],
+        bounds=bounds,
+        method=method,
+    )
+    if res.status == 2:
+        return _Solution(False, math.inf, None, conns)
+    critical = None
+    if res.status != 0:
+        raise PlanError(
+            f"the stability program did not solve ({res.message}); "
+            f"report this plan with its plan.json"
+        )
+    marginals = getattr(getattr(res, "ineqlin", None), "marginals", None)
+    if marginals is not None:
+        full = np.bincount(
+            prob.row_conn[rows], weights=np.abs(marginals), minlength=len(prob.first)
+        )
+        critical = full[conns]
+    x = res.x[:-1].reshape(-1, _NVAR)
+    return _Solution(True, max(float(res.x[-1]), 0.0), x, conns, critical)
+
+
+def _weakest(prob: _Problem, sol: _Solution, plan: AssemblyPlan) -> ConnectionLoad | None:
+    if sol.x is None:
+        return None
+    lib = plan.library
+    magnet = prob.magnet[sol.conns]
+    if not magnet.any():
+        return None
+    x = sol.x[magnet]
+    conns = sol.conns[magnet]
+    normal = x[:, 0]
+    friction = lib.friction * normal
+    tension = (np.maximum(np.abs(x[:, 1]), np.abs(x[:, 2])) - normal) / lib.magnet_force
+    shear = (np.abs(x[:, 3]) + np.abs(x[:, 4]) - friction) / lib.magnet_shear
+    torsion = (np.abs(x[:, 5]) / prob.radius[conns] - friction) / lib.magnet_shear
+    table = np.column_stack([tension, shear, torsion])
+    if sol.critical is not None and sol.critical[magnet].max(initial=0.0) > 1e-12:
+        # the connection whose capacity limits the margin most (largest dual value)
+        best = int(np.argmax(sol.critical[magnet]))
+    else:
+        best = int(np.argmax(table.max(axis=1)))
+    value = float(table[best].max())
+    if value <= 1e-9:
+        return None
+    mode = ("tension", "shear", "torsion")[int(np.argmax(table[best]))]
+    j = int(conns[best])
+    a, b = int(prob.first[j]), int(prob.second[j])
+    comps = plan.components
+    return ConnectionLoad(
+        first=a,
+        second=b,
+        voxels=(comps[a].voxel, comps[b].voxel),
+        kind="cube-panel" if prob.panel[j] else "cube-cube",
+        mode=mode,
+        utilization=value,
+    )
+
+
+def _overhangs(plan: AssemblyPlan, plate_layer: int) -> tuple[Overhang, ...]:
+    cubes = np.flatnonzero(plan.types == 0)
+    vox = np.array([plan.components[i].voxel for i in cubes], dtype=np.int64).reshape(-1, 3)
+    lo = vox.min(axis=0)
+    lo[2] = min(lo[2], plate_layer)
+    occ = np.zeros(tuple(vox.max(axis=0) - lo + 1), bool)
+    occ[tuple((vox - lo).T)] = True
+    base = plate_layer - lo[2]
+    column = np.zeros_like(occ)
+    column[:, :, base:] = np.cumprod(occ[:, :, base:], axis=2).astype(bool)
+    hanging = occ & ~column
+    labels, count = ndimage.label(hanging)
+    step_of = np.full(occ.shape, -1, np.int64)
+    step_of[tuple((vox - lo).T)] = cubes
+    out = []
+    for g in range(1, count + 1):
+        cells = np.argwhere(labels == g)
+        steps = step_of[tuple(cells.T)]
+        order = np.argsort(steps)
+        out.append(
+            Overhang(
+                steps=tuple(int(s) for s in steps[order]),
+                voxels=tuple(tuple(int(v) for v in c + lo) for c in cells[order]),
+            )
+        )
+    return tuple(out)
+
+
+def _checkpoints(plan: AssemblyPlan, sequence: str) -> list[tuple[int, int]]:
+    """(step, layer) after which the build state is checked."""
+    n = len(plan.components)
+    layers = np.array([c.voxel[2] for c in plan.components])
+    if sequence == "none":
+        return [(n - 1, int(layers.max()))]
+    if sequence == "steps":
+        return [(s, int(layers[s])) for s in range(n)]
+    is_cube = plan.types == 0
+    out = []
+    top = None
+    for s in range(n):
+        if is_cube[s] and top is not None and layers[s] > top:
+            out.append((s - 1, int(top)))
+        if is_cube[s]:
+            top = layers[s] if top is None else max(top, layers[s])
+    out.append((n - 1, int(layers.max())))
+    return out
+
+
+def check_stability(
+    plan: AssemblyPlan,
+    *,
+    sequence: Literal["layers", "steps", "none"] = "layers",
+    gravity: float = GRAVITY,
+    exact_limit: int = 1500,
+    method: Literal["highs-ipm", "highs-ds", "highs"] = "highs-ipm",
+) -> StabilityReport:
+    """Check that a plan's structure stands, and that it stands while it is built.
+
+    Args:
+        plan: the plan (masses, magnets and friction come from its library).
+        sequence: which build states to check besides the finished one:
+            ``"layers"`` (default) after each layer, refining the first unstable
+            layer down to the step; ``"steps"`` after every step; ``"none"``.
+        gravity: m/s².
+        exact_limit: up to this many components, a state found unstable by the
+            reduced program (see `_essential`) and the finished structure are
+            solved over every connection, for the exact margin; above it the
+            reduced program's margin (a lower bound) is reported.
+        method: the HiGHS solver `scipy.optimize.linprog` uses: its interior
+            point method (default; several times faster than the dual simplex
+            on these highly indeterminate programs), the dual simplex, or
+            HiGHS's own choice.
+
+    Returns:
+        The report: stable or not, the margin (gravity factor withstood), the
+        weakest magnet connection, overhangs held by magnets only, the checked
+        build states and the first unstable step.
+
+    Raises:
+        PlanError: a plan with no cube, or a panel without its cube.
+    """
+    if method not in ("highs-ipm", "highs-ds", "highs"):
+        raise PlanError(f"method must be 'highs-ipm', 'highs-ds' or 'highs', got {method!r}")
+    if sequence not in ("layers", "steps", "none"):
+        raise PlanError(f"sequence must be 'layers', 'steps' or 'none', got {sequence!r}")
+    if not (plan.types == 0).any():
+        raise PlanError("the plan has no cube; make it with t2a.plan_assembly")
+    prob = _build(plan, gravity)
+    plate_layer = prob.plate_layer
+    checks: list[StepCheck] = []
+    first_bad: int | None = None
+    last_good = -1
+    final: _Solution | None = None
+    final_exact = True
+    n = len(plan.components)
+    layers = [c.voxel[2] for c in plan.components]
+
+    def state(step: int, want_exact: bool = False) -> tuple[_Solution, bool, float, bool]:
+        small = step + 1 <= exact_limit
+        sol = _solve(prob, step, reduced=True, method=method)
+        ok = sol.feasible and sol.utilization <= 1 + 1e-9
+        exact = bool(prob.essential[prob.conn_step <= step].all())
+        if not exact and small and (want_exact or not ok):
+            sol = _solve(prob, step, method=method)
+            ok = sol.feasible and sol.utilization <= 1 + 1e-9
+            exact = True
+        margin = 0.0 if not sol.feasible else _margin(sol.utilization)
+        return sol, ok, margin, exact
+
+    for step, layer in _checkpoints(plan, sequence):
+        sol, ok, margin, exact = state(step, want_exact=step == n - 1)
+        checks.append(StepCheck(step=step, layer=layer, stable=ok, margin=margin, exact=exact))
+        if step == n - 1:
+            final, final_exact = sol, exact
+        if not ok and first_bad is None:
+            lo, hi = last_good, step  # lo stable (or nothing built), hi unstable
+            while hi - lo > 1 and sequence == "layers":
+                mid = (lo + hi) // 2
+                _, ok_mid, m_mid, x_mid = state(mid)
+                checks.append(
+                    StepCheck(
+                        step=mid, layer=int(layers[mid]), stable=ok_mid, margin=m_mid, exact=x_mid
+                    )
+                )
+                if ok_mid:
+                    lo = mid
+                else:
+                    hi = mid
+            first_bad = hi
+        if ok:
+            last_good = step
+    assert final is not None
+    overhangs = _overhangs(plan, plate_layer)
+    weakest = _weakest(prob, final, plan)
+    stable = final.feasible and final.utilization <= 1 + 1e-9
+    margin = 0.0 if not final.feasible else _margin(final.utilization)
+    checks.sort(key=lambda c: c.step)
+    return StabilityReport(
+        stable=stable,
+        margin=margin,
+        exact=final_exact,
+        weakest=weakest,
+        overhangs=overhangs,
+        checks=tuple(checks),
+        first_unstable_step=first_bad,
+        message=_message(
+            plan, stable, final.feasible, margin, final_exact, weakest, overhangs, first_bad
+        ),
+    )
+
+
+def _margin(utilization: float) -> float:
+    return math.inf if utilization <= 1e-12 else 1.0 / utilization
+
+
+def _message(
+    plan: AssemblyPlan,
+    stable: bool,
+    feasible: bool,
+    margin: float,
+    exact: bool,
+    weakest: ConnectionLoad | None,
+    overhangs: tuple[Overhang, ...],
+    first_bad: int | None,
+) -> str:
+    parts = []
+    if not feasible:
+        parts.append(
+            "the finished structure has no static equilibrium: whatever the magnets hold, "
+            "it tips over its footprint on the plate"
+        )
+    elif math.isinf(margin):
+        parts.append("the finished structure stands on compression and friction alone")
+    else:
+        word = "stands" if stable else "does not stand"
+        bound = "" if exact else "at least "
+        parts.append(f"the finished structure {word} (withstands {bound}{margin:.2f} × gravity)")
+    if weakest is not None:
+        if weakest.kind == "cube-panel":
+            face = plan.components[weakest.second].face
+            what = f"the panel on face {face} of voxel {weakest.voxels[0]}"
+        else:
+            what = f"the face between voxels {weakest.voxels[0]} and {weakest.voxels[1]}"
+        parts.append(
+            f"the weakest connection is {what} ({weakest.mode}, "
+            f"{weakest.utilization:.0%} of capacity)"
+        )
+    if overhangs:
+        count = sum(len(o.voxels) for o in overhangs)
+        where = ", ".join(str(o.voxels[0]) for o in overhangs[:3])
+        parts.append(
+            f"{count} cube(s) in {len(overhangs)} overhang(s) hold only by magnets "
+            f"(starting at voxel {where})"
+        )
+    if first_bad is not None:
+        c = plan.components[first_bad]
+        parts.append(f"the build is first unstable at step {first_bad} (voxel {c.voxel})")
+    return "; ".join(parts)
