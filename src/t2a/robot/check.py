@@ -162,26 +162,69 @@ class _Checker:
     ) -> tuple[list[Segment], np.ndarray]:
         """Segments of a collision-free transit, and the joint values it ends at.
 
-        First the direct joint-space move. If that collides: straight up to a
-        clearance height (``h_safe`` plus the largest part above ``top``, the
+        First the direct joint-space move; then two joint moves, the arm reshaped
+        at its current pan and then turned (or turned first). If those collide:
+        straight up to a clearance height (``h_safe`` plus the largest part above ``top``, the
         highest point of the structure so far, build z), a joint-space move there
         to above the target, and straight down onto it.
         """
-        try:
-            self.collide_path(np.array([q_from, q_to]), step, dense=True, tcp=t_to)
-            seg = self._seg(
-                "transit",
-                step,
-                component,
-                holding,
-                np.array([q_from, q_to]),
-                t_from,
-                t_to,
-                duration=joint_duration(q_from, q_to, self.limits),
-            )
-            return [seg], q_to
-        except _Fail as direct:
-            first = direct
+        first: _Fail | None = None
+        # the target as solved, then the same pose with the base turned the other way round
+        targets = [q_to]
+        for turn in (2 * math.pi, -2 * math.pi):
+            alt = q_to.copy()
+            alt[0] += turn
+            if self.arm.within_limits(alt):
+                targets.append(alt)
+        for goal in targets:
+            try:
+                self.collide_path(np.array([q_from, goal]), step, dense=True, tcp=t_to)
+                seg = self._seg(
+                    "transit",
+                    step,
+                    component,
+                    holding,
+                    np.array([q_from, goal]),
+                    t_from,
+                    t_to,
+                    duration=joint_duration(q_from, goal, self.limits),
+                )
+                return [seg], goal
+            except _Fail as direct:
+                first = first or direct
+            # two joint moves: reshape the arm at the current pan, then turn (or the reverse)
+            for q_mid in (
+                np.concatenate([q_from[:1], goal[1:]]),
+                np.concatenate([goal[:1], q_from[1:]]),
+            ):
+                try:
+                    self.collide_path(np.array([q_from, q_mid, goal]), step, dense=True, tcp=t_to)
+                except _Fail:
+                    continue
+                t_mid = self.arm.fk(q_mid) @ self.tcp
+                return [
+                    self._seg(
+                        "transit",
+                        step,
+                        component,
+                        holding,
+                        np.array([q_from, q_mid]),
+                        t_from,
+                        t_mid,
+                        duration=joint_duration(q_from, q_mid, self.limits),
+                    ),
+                    self._seg(
+                        "transit",
+                        step,
+                        component,
+                        holding,
+                        np.array([q_mid, goal]),
+                        t_mid,
+                        t_to,
+                        duration=joint_duration(q_mid, goal, self.limits),
+                    ),
+                ], goal
+        assert first is not None
         b_from, b_to = self.base @ t_from, self.base @ t_to
         part = max(self.lib.cube_edge, *self.lib.panel_size)
         z_clear = max(top + self.cell.safe_height + part, b_from[2, 3], b_to[2, 3])
