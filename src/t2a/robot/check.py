@@ -551,7 +551,7 @@ def check_plan(
     arm: URArm | None = None,
     speed: float = 0.5,
     limits: MotionLimits | None = None,
-    margin: float = 0.002,
+    margin: float = 0.001,
     resolution: float = 0.01,
     gripper_time: float = 0.5,
     search_placement: bool = False,

@@ -79,7 +79,7 @@ class CollisionScene:
         library: ComponentLibrary,
         components: Sequence[Component],
         *,
-        margin: float = 0.002,
+        margin: float = 0.001,
     ) -> None:
         self.arm, self.cell, self.library, self.margin = arm, cell, library, margin
         gm = pin.buildGeomFromUrdfString(arm.model, arm.urdf, pin.COLLISION)

@@ -152,7 +152,7 @@ class FeasibilityReport(T2AModel):
     final: tuple[Segment, ...] = Field(default=(), description="back to home at the end")
     limits: MotionLimits
     gripper_time: float = Field(default=0.5, ge=0, description="s per close or open")
-    margin: float = Field(default=0.002, ge=0, description="box shrink per side, m")
+    margin: float = Field(default=0.001, ge=0, description="box shrink per side, m")
     resolution: float = Field(default=0.01, gt=0, description="collision sample step, m")
     placement: tuple[float, float, float] = Field(
         default=(0.0, 0.0, 0.0), description="x, y (m), yaw (rad) the structure was moved by"
