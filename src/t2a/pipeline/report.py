@@ -115,7 +115,8 @@ def _faces_section(design: Design) -> str:
                 "" if r.reachable else r.reason,
             )
         )
-    return _table(rows, ("label", "faces", "voxel faces", "height (m)", "assigned", "unreachable"))
+    header = ("label", "direction", "voxel faces", "height (m)", "assigned", "unreachable")
+    return _table(rows, header)
 
 
 def _stability_section(design: Design) -> str:

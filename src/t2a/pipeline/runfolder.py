@@ -7,12 +7,13 @@ A run folder holds (see ``docs/pipeline.md``)::
     mesh.glb         the normalized mesh (glTF, y up)
     view.png         shaded axonometric view (VLM task 1 input)
     labels_*.png     labeled views (VLM tasks 2 and 3 input)
-    assembly.glb     cubes and panels, coloured
+    assembly.glb     cubes and panels, coloured (and assembly.png, a picture of them)
     plan.json        the AssemblyPlan (C, T, sources, sequence)
     components.csv   one row per component
     bom.json         bill of materials
     feasibility.json the robot check and the checked motion that executors run
-    program.script   URScript for the cell (only when the robot check passed, or forced)
+    program.script   URScript for the cell (only when the robot check passed, or forced;
+                     none when the check was skipped)
     vlm_log.jsonl    every model exchange (never an API key)
     report.html      what a person reads
 
@@ -32,7 +33,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from t2a.errors import RunFolderError, T2AError
-from t2a.models import AssemblyPlan, LabeledFaces, VoxelGrid
+from t2a.models import LabeledFaces, VoxelGrid
 from t2a.pipeline.meshfile import mesh_from_glb, mesh_to_glb
 from t2a.pipeline.options import DesignOptions
 from t2a.reason.context import Images
@@ -89,7 +90,7 @@ def save_design(design: Design, folder: Path, *, force_program: bool = False) ->
     Returns:
         The folder.
     """
-    from t2a.assembly.export import write_exports
+    from t2a.assembly.export import export_plan
     from t2a.pipeline.program import write_program
     from t2a.pipeline.report import write_report
 
@@ -112,14 +113,14 @@ def save_design(design: Design, folder: Path, *, force_program: bool = False) ->
             for i, (png, view) in enumerate(zip(design.images.labels, names)):
                 label_files.append(_label_file(i, view))
                 (staging / label_files[-1]).write_bytes(png)
-        write_exports(design.plan, staging)
+        export_plan(design.plan, staging, picture=True)
         if design.feasibility is not None:
             (staging / "feasibility.json").write_text(
                 design.feasibility.model_dump_json(), encoding="utf-8"
             )
         if design.vlm_log.exists():
             shutil.copyfile(design.vlm_log, staging / "vlm_log.jsonl")
-        if design.feasible is not False or force_program:
+        if design.feasible or (design.feasible is False and force_program):
             write_program(design, staging / "program.script", force=force_program)
         (staging / "design.json").write_text(
             json.dumps(_design_json(design, label_files), indent=1), encoding="utf-8"
@@ -165,6 +166,7 @@ def _read_json(path: Path) -> dict[str, Any]:
 def load_design(cls: type[Design], folder: Path) -> Design:
     """Read a run folder written by `save_design` (no stage is re-run)."""
     import t2a
+    from t2a.assembly.export import load_plan
     from t2a.assembly.stability import StabilityReport
     from t2a.render.views import LabelViews
     from t2a.robot.report import FeasibilityReport
@@ -177,7 +179,7 @@ def load_design(cls: type[Design], folder: Path) -> Design:
         design.history = t2a.History.from_dict(data["history"])
         design.timings = {k: float(v) for k, v in data.get("timings", {}).items()}
         design.mesh = mesh_from_glb((folder / "mesh.glb").read_bytes(), source="mesh.glb")
-        design.plan = AssemblyPlan.model_validate_json((folder / "plan.json").read_text())
+        design.plan = load_plan(folder / "plan.json")
         labels = tuple((folder / name).read_bytes() for name in data.get("label_files", []))
         views = None
         if data.get("label_views") is not None:
