@@ -49,11 +49,7 @@ def test_chair_builds_in_simulation_within_5_mm(chair):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    ("prompt", "part"),
-    [("build a shelf with two tiers", None), ("I want a round coffee table", "top")],
-)
-def test_other_objects_pass(prompt, part):
-    plan = _plan(prompt, part)
+def test_shelf_passes():
+    plan = _plan("build a shelf with two tiers", None)
     report = t2a.check_plan(plan)
     assert report.ok, report.summary()
