@@ -247,3 +247,10 @@ def test_label_views_round_trip_through_json(tmp_path):
     paths = views.save(tmp_path)
     assert [p.name for p in paths] == ["labels_front-left-above.png", "labels_back-right-above.png"]
     assert paths[0].read_bytes() == views.images[0]
+
+
+def test_label_views_print_short():
+    views = t2a.render_labels(box_faces(), size=96)
+    text = repr(views)
+    assert "2 PNGs" in text and "5 labels" in text
+    assert len(text) < 300

@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import tempfile
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import ConfigDict, Field, model_validator
 
@@ -87,6 +87,15 @@ class LabelViews(T2AModel):
                 raise ValueError("each view needs one placement per label, in label order")
         return self
 
+    def __repr_args__(self) -> Any:
+        # Never print megabytes of PNG bytes or thousands of placements.
+        yield "views", self.views
+        yield "size", self.size
+        yield "images", _Summary(f"{len(self.images)} PNGs, {sum(map(len, self.images))} bytes")
+        yield "labels", _Summary(f"{len(self.labels)} labels")
+        yield "invisible_labels", self.invisible_labels
+        yield "extra", self.extra
+
     def _view_index(self, view: int | str) -> int:
         if isinstance(view, int):
             if not -len(self.views) <= view < len(self.views):
@@ -135,3 +144,11 @@ class LabelViews(T2AModel):
                 Path(tmp).unlink(missing_ok=True)
             paths.append(path)
         return paths
+
+
+class _Summary:
+    def __init__(self, text: str) -> None:
+        self.text = text
+
+    def __repr__(self) -> str:
+        return self.text
