@@ -76,14 +76,14 @@ def main() -> None:
     meshes = {"closed sphere": closed_sphere(), "open soup": polygon_soup()}
     print(
         f"{'mesh':<14} {'tris':>7} {'grid':>5} {'cubes':>8} {'t2a s':>8} {'trimesh s':>10} "
-        f"{'ratio':>6} {'t2a µs/cell':>12}"
+        f"{'ratio':>6} {'t2a µs/cell':>12} {'regions':>8}"
     )
     for name, tm in meshes.items():
         mesh = t2a.normalize(tm)
         for n in args.sizes:
             pitch = float(mesh.extents.max()) / n
 
-            def ours(mesh=mesh, pitch=pitch) -> object:
+            def ours(mesh=mesh, pitch=pitch) -> tuple[t2a.LabeledFaces, t2a.VoxelGrid]:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore", t2a.T2AWarning)
                     grid = t2a.voxelize(mesh, pitch, max_cubes=None, islands="keep")
@@ -95,12 +95,12 @@ def main() -> None:
             ours()  # warm caches and imports
             t_ours = best_of(ours, args.repeats)
             t_theirs = best_of(theirs, args.repeats)
-            _, grid = ours()
-            cells = int(np.prod(grid.shape))  # type: ignore[attr-defined]
-            cubes = grid.count  # type: ignore[attr-defined]
+            faces, grid = ours()
+            per_cell = 1e6 * t_ours / int(np.prod(grid.shape))
             print(
-                f"{name:<14} {len(tm.faces):>7} {n:>4}³ {cubes:>8} {t_ours:>8.3f} "
-                f"{t_theirs:>10.3f} {t_ours / t_theirs:>6.2f} {1e6 * t_ours / cells:>12.3f}"
+                f"{name:<14} {len(tm.faces):>7} {n:>4}³ {grid.count:>8} {t_ours:>8.3f} "
+                f"{t_theirs:>10.3f} {t_ours / t_theirs:>6.2f} {per_cell:>12.3f} "
+                f"{len(faces.regions):>8}"
             )
 
 
