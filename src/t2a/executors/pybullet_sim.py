@@ -71,6 +71,12 @@ def _box_xml(name: str, parent: str, pose: np.ndarray, size: np.ndarray, mass: f
 def _robot_urdf(cell: Cell) -> str:
     """The arm's URDF with the gripper boxes and a ``tcp`` frame fixed to ``tool0``."""
     text = ur_urdf(cell.robot)
+    tiny = (
+        '<inertial><mass value="0.001"/><inertia ixx="1e-7" ixy="0" ixz="0" iyy="1e-7" '
+        'iyz="0" izz="1e-7"/></inertial>'
+    )
+    for name in ("base_link", "flange", "tool0", "base"):  # PyBullet wants every link massive
+        text = text.replace(f'<link name="{name}"></link>', f'<link name="{name}">{tiny}</link>')
     tool_tcp = pose_to_matrix(cell.gripper.tcp)
     shape = gripper_shape(cell.gripper)
     extra = []
@@ -96,6 +102,9 @@ class _World:
 
         self.p = BulletClient(connection_mode=pybullet.DIRECT)
         p = self.p
+        # the per-step calls go to the module directly: BulletClient wraps every call
+        self._raw = pybullet
+        self._cid = p._client
         p.setGravity(0, 0, -9.81)
         p.setTimeStep(dt)
         p.setPhysicsEngineParameter(numSolverIterations=50)
@@ -187,8 +196,19 @@ class _World:
         )
 
     def set_arm(self, q: np.ndarray, qd: np.ndarray) -> None:
-        for j, v, w in zip(self.joints, q, qd):
-            self.p.resetJointState(self.robot, j, float(v), float(w))
+        self._raw.resetJointStatesMultiDof(
+            self.robot,
+            self.joints,
+            targetValues=[[float(v)] for v in q],
+            targetVelocities=[[float(w)] for w in qd],
+            physicsClientId=self._cid,
+        )
+
+    def step(self) -> None:
+        self._raw.stepSimulation(physicsClientId=self._cid)
+
+    def contact_points(self, body: int) -> Any:
+        return self._raw.getContactPoints(bodyA=body, physicsClientId=self._cid)
 
     def tcp_pose(self) -> np.ndarray:
         st = self.p.getLinkState(self.robot, self.tcp_link, computeForwardKinematics=True)
@@ -284,7 +304,7 @@ def simulate(
                     world.ignore_robot(held_body)
                     results[comp_i] = {"contacts": set()}
                 world.set_arm(tl.q[i], qd[i])
-                p.stepSimulation()
+                world.step()
                 _contacts(world, held_body, placed, comp_i, contact_tolerance, results)
                 if tl.t[i] >= next_frame and (frames is not None or gif is not None):
                     images.append(_frame(p, image_size))
@@ -399,7 +419,7 @@ def _contacts(
     if held_body is not None:
         movers.append((held_body, "held part"))
     for body, who in movers:
-        for c in p.getContactPoints(bodyA=body):
+        for c in world.contact_points(body):
             other = c[2]
             if other == world.robot or other == held_body or c[8] > -tol:
                 continue
