@@ -161,3 +161,21 @@ def test_ur20_fk_agrees_with_ur_analytic_ik():
     for _ in range(20):
         q = rng.uniform(-3, 3, 6)
         np.testing.assert_allclose(_ARM.fk(q), peer.ur20.forward_kinematics(*q), atol=1e-9)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6))
+def test_closed_form_ik_contains_the_configuration(values):
+    """Every branch is exact, and one of them is the configuration the pose came from."""
+    from t2a.robot.kinematics import analytic_ik
+
+    q = np.array(values)
+    if abs(math.sin(q[4])) < 1e-3:  # wrist singularity: infinitely many solutions
+        return
+    target = _ARM.fk(q)
+    sols = analytic_ik(_ARM.params, target)
+    assert len(sols) >= 1
+    for s in sols:
+        np.testing.assert_allclose(_ARM.fk(s), target, atol=1e-8)
+    wrapped = (sols - q + math.pi) % (2 * math.pi) - math.pi
+    assert np.abs(wrapped).max(axis=1).min() < 1e-6
