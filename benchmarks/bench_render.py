@@ -63,17 +63,17 @@ WALL = False
 
 
 class Tiny:
-    """The same face squares as pybullet bodies, and an orthographic TinyRenderer camera."""
+    """Triangles as pybullet bodies, and an orthographic TinyRenderer camera.
+
+    TinyRenderer culls back faces, like t2a: the face squares are given
+    wound counter-clockwise seen from outside, so both draw the same faces.
+    """
 
     MAX_TRIANGLES = 20000
 
-    def __init__(self, faces, size: int) -> None:
+    def __init__(self, triangles: np.ndarray, size: int) -> None:
         self.client = pb.connect(pb.DIRECT)
-        scene = face_scene(faces)
-        corners = scene.corners
-        tris = np.concatenate([corners[:, [0, 1, 2]], corners[:, [0, 2, 3]]], axis=0)
-        # Both windings: TinyRenderer culls back faces, our squares are one-sided.
-        tris = np.concatenate([tris, tris[:, ::-1]], axis=0)
+        tris = np.asarray(triangles, dtype=float)
         self.triangles = len(tris)
         for start in range(0, len(tris), self.MAX_TRIANGLES):
             chunk = tris[start : start + self.MAX_TRIANGLES]
@@ -87,15 +87,24 @@ class Tiny:
             )
             pb.createMultiBody(baseVisualShapeIndex=shape, physicsClientId=self.client)
         self.size = size
-        self.points = corners.reshape(-1, 3)
+        self.points = tris.reshape(-1, 3)
+
+    @classmethod
+    def of_faces(cls, faces, size: int) -> Tiny:
+        """The exterior face squares of labeled faces, two triangles each."""
+        corners = face_scene(faces).corners
+        return cls(np.concatenate([corners[:, [0, 1, 2]], corners[:, [0, 2, 3]]]), size)
 
     def matrices(self, view: str) -> tuple[list[float], list[float]]:
         cam = fit_camera(view, self.points, self.size)
         radius = float(np.linalg.norm(self.points - cam.center, axis=1).max())
-        eye = cam.center + cam.direction * (radius + 1.0)
+        # TinyRenderer culls by the direction to the eye: a far eye makes that
+        # the orthographic view direction everywhere.
+        distance = radius + 1000.0
+        eye = cam.center + cam.direction * distance
         view_m = pb.computeViewMatrix(eye.tolist(), cam.center.tolist(), cam.up.tolist())
         half = self.size / 2.0 / cam.scale
-        near, far = 0.5, 2.0 * radius + 2.0
+        near, far = distance - radius - 1.0, distance + radius + 1.0
         proj = [0.0] * 16
         proj[0] = 1.0 / half
         proj[5] = 1.0 / half
@@ -127,7 +136,7 @@ def compare(title: str, faces, size: int, repeat: int) -> None:
         f"\n== {title}: {len(faces.regions)} regions ({len(faces.labels)} labeled), "
         f"{n_faces} exposed faces; images {size} x {size}"
     )
-    tiny = Tiny(faces, size)
+    tiny = Tiny.of_faces(faces, size)
     print(f"pybullet bodies hold {tiny.triangles} triangles")
     view = LABEL_VIEWS[0]
 
@@ -158,6 +167,26 @@ def compare(title: str, faces, size: int, repeat: int) -> None:
     print("(the last ratio compares with two TinyRenderer frames)")
 
 
+def compare_mesh(size: int, repeat: int) -> None:
+    """render_mesh of a 327,680-triangle sphere vs TinyRenderer drawing its triangles."""
+    import trimesh
+
+    from t2a.render.api import DEFAULT_VIEW
+
+    tm = trimesh.creation.icosphere(subdivisions=7)
+    mesh = t2a.Mesh(vertices=tm.vertices, faces=tm.faces)
+    tiny = Tiny(tm.vertices[tm.faces], size)
+    print(f"\n== render_mesh: icosphere, {len(tm.faces)} triangles; images {size} x {size}")
+    t_tiny = best(lambda: tiny.render(DEFAULT_VIEW), repeat)
+    tiny.close()
+    print(f"{'measure':<34}{'seconds':>9}{'ratio vs tiny':>15}")
+    print(f"{'TinyRenderer, one view':<34}{t_tiny:>9.3f}{1.0:>15.2f}")
+    for ss in (1, 2):
+        t = best(lambda ss=ss: t2a.render_mesh(mesh, size=size, supersample=ss), repeat)
+        label = f"t2a render_mesh, supersample {ss}"
+        print(f"{label:<34}{t:>9.3f}{t_tiny / t:>15.2f}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=1024)
@@ -174,6 +203,8 @@ def main() -> None:
     compare(
         "parametric bowl, pitch 0.04 m", t2a.label_faces(t2a.voxelize(bowl, 0.04)), size, repeat
     )
+
+    compare_mesh(size, repeat)
 
     # render_boxes, the planner's assembly picture: 10,000 loose cubes and a solid block.
     rng = np.random.default_rng(1)
