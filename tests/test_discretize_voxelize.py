@@ -394,3 +394,41 @@ def test_the_surface_of_any_cube_structure_voxelizes_back_to_it(occupancy, flip)
     ]
     crop = tuple(slice(i[0], i[-1] + 1) for i in nonempty)
     assert np.array_equal(grid.occupancy, expected[crop])
+
+
+def distance_to_cubes(grid: t2a.VoxelGrid, points: np.ndarray) -> np.ndarray:
+    """Distance (m) from each point to the nearest occupied cell of ``grid`` (27-neighbourhood)."""
+    lower = grid.origin - grid.pitch / 2
+    cell = np.floor((points - lower) / grid.pitch).astype(int)
+    best = np.full(len(points), np.inf)
+    for offset in np.stack(np.meshgrid(*[[-1, 0, 1]] * 3, indexing="ij"), -1).reshape(-1, 3):
+        c = cell + offset
+        inside = np.all((c >= 0) & (c < grid.shape), axis=1)
+        occupied = np.zeros(len(points), bool)
+        occupied[inside] = grid.occupancy[tuple(c[inside].T)]
+        lo = lower + grid.pitch * c
+        gap = np.maximum(np.maximum(lo - points, points - (lo + grid.pitch)), 0)
+        best = np.where(occupied, np.minimum(best, np.linalg.norm(gap, axis=1)), best)
+    return best
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    corners=arrays(np.float64, (6, 3, 3), elements=st.floats(-0.5, 0.5)),
+    pitch=st.sampled_from([0.05, 0.1, 0.2]),
+)
+def test_no_point_of_the_surface_is_farther_than_04_pitch_from_a_cube(corners, pitch):
+    area = np.linalg.norm(
+        np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]), axis=1
+    )
+    corners = corners[area > 1e-6]
+    if len(corners) == 0 or np.all(np.ptp(corners.reshape(-1, 3), axis=0) < pitch):
+        return
+    faces = np.arange(3 * len(corners)).reshape(-1, 3)
+    soup = trimesh.Trimesh(corners.reshape(-1, 3), faces, process=False)
+    mesh = t2a.normalize(soup)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", t2a.T2AWarning)
+        grid = t2a.voxelize(mesh, pitch, islands="keep", fill=False)
+    points, _ = trimesh.sample.sample_surface(mesh.to_trimesh(), 2000, seed=0)
+    assert distance_to_cubes(grid, points).max() <= 0.4 * pitch
