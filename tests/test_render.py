@@ -254,3 +254,15 @@ def test_label_views_print_short():
     text = repr(views)
     assert "2 PNGs" in text and "5 labels" in text
     assert len(text) < 300
+
+
+def test_a_view_that_sees_only_backs_is_blank_not_an_error():
+    # A single upward face seen from below: nothing faces the viewer.
+    top = next(r for r in box_faces((1, 1, 1)).regions if r.direction == "+z")
+    faces = LabeledFaces(regions=(top,), pitch=0.1, origin=np.zeros(3), grid_shape=(1, 1, 1))
+    views = t2a.render_labels(faces, size=64, views=("bottom",), extra_view=False)
+    assert (png_image(views.images[0]) == 255).all()
+    assert views.invisible_labels == (top.label,)
+    again = t2a.render_labels(faces, size=64, views=("bottom",))
+    assert again.extra and again.views[0] == "bottom"
+    assert again.visible(top.label, 1) and again.invisible_labels == ()

@@ -94,6 +94,8 @@ def _region_buffer(scene: FaceScene, camera: Camera) -> tuple[np.ndarray, np.nda
     front = _front_faces(scene, camera)
     xy, depth = camera.project(scene.corners[front])
     ids = rasterize(xy, depth, camera.width, camera.height).ids
+    if len(front) == 0:  # every face points away from this view
+        return ids.astype(np.int64), ids.astype(np.int64)
     face = np.where(ids >= 0, front[np.maximum(ids, 0)], -1)
     region = np.where(face >= 0, scene.region[np.maximum(face, 0)], -1)
     return face, region
