@@ -31,7 +31,7 @@ PARAPHRASES = {
     "Garbage cans, two of them": "trash can",
     "the office chair next to my desk": "chair",
     "a kitchen bar stool with four legs": "stool",
-    "planter for a ficus": "vase",
+    "planter for a ficus": "planter",
     "low oval coffee table in oak": "coffee table",
     "a writing desk with drawers": "desk",
     "a wooden crate": "box",

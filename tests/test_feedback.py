@@ -205,6 +205,7 @@ _VOCABULARY = (
 _WORDS = st.sampled_from(_VOCABULARY.split())
 
 
+@pytest.mark.filterwarnings("ignore::t2a.errors.T2AWarning")
 @settings(max_examples=150, deadline=None)
 @given(st.one_of(st.text(max_size=60), st.lists(_WORDS, max_size=10).map(" ".join)))
 def test_any_text_revises_validly_or_raises_an_assignment_error(text):

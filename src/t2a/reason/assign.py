@@ -72,11 +72,16 @@ def assign(
         revision 0 of the assignment, with its method and reasons in ``notes``.
 
     Raises:
-        PromptError: the prompt is empty.
+        PromptError: the prompt is not a string, or is empty.
         AssignmentError: the assigner failed or chose labels that do not exist.
         UnknownBackendError: no assigner is called ``method``.
     """
-    if not isinstance(prompt, str) or not prompt.strip():
+    if not isinstance(prompt, str):
+        raise PromptError(
+            f"the prompt must be a string describing the object, e.g. 'make me a chair'; "
+            f"got {type(prompt).__name__}"
+        )
+    if not prompt.strip():
         raise PromptError("the prompt is empty; describe the object, e.g. 'make me a chair'")
     _check_faces(faces)
     backend = get_assigner(method)
@@ -126,10 +131,17 @@ def feedback(
         the next revision: ``revision = previous.revision + 1``, ``feedback = text``.
 
     Raises:
-        AssignmentError: the request cannot be understood (the message suggests
-            phrasings), or names parts or labels the object does not have.
+        AssignmentError: the request is not a string or cannot be understood (the
+            message suggests phrasings), or names parts or labels the object does not
+            have, or parts the robot cannot reach.
     """
-    if not isinstance(text, str) or not text.strip():
+    if not isinstance(text, str):
+        raise AssignmentError(
+            "the feedback request must be a string saying what to change, e.g. 'panels only "
+            f"on the seat'; got {type(text).__name__} (the order is feedback(previous, text, "
+            "faces))"
+        )
+    if not text.strip():
         raise AssignmentError(
             "the feedback request is empty; say what to change, for example "
             "'panels only on the seat' or 'no panels on the backrest'"

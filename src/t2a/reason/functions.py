@@ -38,6 +38,8 @@ class PartFunction:
         panel: True when the part needs a panel for the object to do its job.
         why: one sentence: what the part does and why it needs (or not) a surface.
         words: canonical part words (keys of `PART_WORDS`) a person may call it by.
+        stacked: True when the part is a stack of levels (a shelf's boards): then
+            "the top" or "the bottom one" said of the object means its top or bottom level.
     """
 
     name: str
@@ -45,6 +47,7 @@ class PartFunction:
     panel: bool
     why: str
     words: tuple[str, ...]
+    stacked: bool = False
 
 
 @dataclass(frozen=True)
@@ -84,8 +87,10 @@ class ObjectFunction:
         return tuple(p.name for p in self.parts)
 
 
-def _p(name: str, finder: str, panel: bool, why: str, *words: str) -> PartFunction:
-    return PartFunction(name, finder, panel, why, (name, *words))
+def _p(
+    name: str, finder: str, panel: bool, why: str, *words: str, stacked: bool = False
+) -> PartFunction:
+    return PartFunction(name, finder, panel, why, (name, *words), stacked)
 
 
 _LEGS = "legs carry the load to the floor; they are structure, and a panel on them serves no use"
@@ -136,6 +141,18 @@ PART_WORDS: dict[str, tuple[str, ...]] = {
     ),
     "side": ("side", "side panel", "end panel", "upright side"),
     "wall": ("wall", "outside", "exterior", "outer wall", "outer surface", "outer side", "body"),
+    "inner wall": (
+        "inner wall",
+        "inside wall",
+        "interior wall",
+        "inside",
+        "interior",
+        "inner side",
+        "inside face",
+        "inner face",
+        "inner surface",
+        "inside surface",
+    ),
     "bottom": ("bottom", "floor", "inner bottom", "inside bottom", "base plate", "underneath"),
     "rim": ("rim", "edge", "lip", "brim", "top edge"),
     "lid": ("lid", "cap"),
@@ -273,8 +290,15 @@ OBJECTS: tuple[ObjectFunction, ...] = (
                 "every tier's board holds things, so each needs a closed surface",
                 "top",
                 "bottom",
+                stacked=True,
             ),
             _p("side", "sides", False, "the sides only hold the boards up", "wall", "leg"),
+            _p(
+                "back",
+                "back_panel",
+                False,
+                "the back closes the tiers off behind; things stand on the boards, not on it",
+            ),
         ),
     ),
     ObjectFunction(
@@ -304,6 +328,12 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         (
             _p("wall", "outer_walls", True, "the walls keep the contents in", "side", "rim"),
             _p("bottom", "inner_bottom", False, "the bottom holds the contents", "base"),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
     ),
@@ -314,16 +344,60 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         (
             _p("wall", "outer_walls", True, "the walls hold the contents in", "side"),
             _p("bottom", "inner_bottom", True, "the bottom carries the contents", "base"),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
     ),
     ObjectFunction(
         "vase",
-        ("vase", "planter", "flower pot", "flowerpot", "plant pot", "pot", "urn", "jar"),
-        "a tall vessel for flowers or a plant",
+        ("vase", "urn", "jar", "amphora", "carafe"),
+        "a tall vessel for flowers in water",
         (
-            _p("wall", "outer_walls", True, "the walls hold the water or soil in", "side"),
+            _p("wall", "outer_walls", True, "the walls hold the water in", "side"),
             _p("bottom", "inner_bottom", False, "the bottom closes the vessel", "base"),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
+            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+        ),
+    ),
+    ObjectFunction(
+        "planter",
+        (
+            "planter",
+            "flower pot",
+            "flowerpot",
+            "plant pot",
+            "pot",
+            "flower box",
+            "window box",
+            "raised bed",
+            "jardiniere",
+        ),
+        "an open vessel that holds soil for a plant",
+        (
+            _p("wall", "outer_walls", True, "the walls hold the soil in", "side"),
+            _p(
+                "bottom",
+                "inner_bottom",
+                True,
+                "the bottom carries the weight of the soil; it needs a closed surface",
+                "base",
+            ),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
     ),
@@ -335,6 +409,12 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             _p("wall", "outer_walls", True, "the walls keep the contents in", "side"),
             _p("bottom", "inner_bottom", True, "the bottom carries the contents", "base"),
             _p("lid", "lid", True, "a lid closes the box; it needs a closed surface", "top"),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
     ),

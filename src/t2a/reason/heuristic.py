@@ -24,7 +24,7 @@ from t2a.reason.context import AssignContext
 from t2a.reason.descriptors import Descriptors, describe
 from t2a.reason.functions import GENERIC, OBJECTS, ObjectFunction, known_objects, recognize
 from t2a.reason.locate import Locator, tiers
-from t2a.reason.requests import Target, apply_request, parse_request, suggestions
+from t2a.reason.requests import Selection, Target, apply_request, parse_request, suggestions
 
 __all__ = ["HeuristicAssigner", "object_for"]
 
@@ -59,6 +59,22 @@ def object_for(prompt: str, override: str | None = None) -> tuple[ObjectFunction
             f"no known object in {prompt!r}: assumed the broad top surfaces are what it is used by"
         )
     return found, f"recognised a {found.name} in {prompt!r}: {found.purpose}"
+
+
+def _level_of(target: Target, part: str, stacked: bool) -> Selection | None:
+    """The levels a target asks for on a part.
+
+    "top" and "bottom" said without a part ("not the top one", "only the bottom")
+    name a level of a stacked part (a shelf's boards), and the whole part they
+    stand for on other objects (a lamp's shade); an object's own part called
+    "top" keeps any selection asked for.
+    """
+    word = target.part
+    if word not in ("top", "bottom") or word == part:
+        return target.select
+    if not stacked:
+        return None
+    return target.select or Selection("top" if word == "top" else "bottom")
 
 
 class HeuristicAssigner(Assigner):
@@ -146,24 +162,41 @@ class HeuristicAssigner(Assigner):
                 )
             got = loc.find(part.finder)
             if not got:
+                if got.unreachable:
+                    raise AssignmentError(
+                        f"the {part.name} of this {obj.name} cannot be reached by the robot: "
+                        f"{got.reason}. Panels go only on labeled faces; choose another part "
+                        "or name labels from the labeled image, e.g. 'add labels 3 and 5'"
+                    )
                 raise AssignmentError(
                     f"I could not find the {part.name} of this {obj.name} on the labeled faces "
                     f"({got.reason}); name its labels instead, e.g. 'add labels 3 and 5'"
                 )
             chosen = got.regions
             how = got.reason
-            if target.select is not None:
+            select = _level_of(target, part.name, part.stacked)
+            if select is not None:
                 levels = tiers(d, got.regions)
-                picked = target.select.pick(levels)
+                picked = select.pick(levels)
+                n = len(levels)
+                counted = f"{n} level{'s' * (n != 1)}"
                 if not picked:
                     raise AssignmentError(
-                        f"the {part.name} of this {obj.name} has {len(levels)} level"
-                        f"{'s' * (len(levels) != 1)}; there is no {target.select}"
+                        f"the {part.name} of this {obj.name} has {counted}; there is no {select}"
                     )
                 chosen = tuple(i for g in picked for i in g)
-                how = f"{target.select} of {len(levels)} levels of the {part.name}: " + ", ".join(
+                how = f"{select} of {counted} of the {part.name}: " + ", ".join(
                     str(int(d.label[i])) for i in sorted(chosen)
                 )
+                if len(picked) < select.wanted:
+                    short = (
+                        f"asked for {select} levels of the {part.name}, but only {counted} "
+                        f"{'is' if n == 1 else 'are'} found on this {obj.name}'s labeled faces; "
+                        f"took {'it' if n == 1 else 'all ' + str(n)}. If it has more, a finer "
+                        "pitch may separate them, or name labels instead"
+                    )
+                    warnings.warn(short, T2AWarning, stacklevel=6)
+                    how += f" ({short})"
             return {int(d.label[i]) for i in chosen}, how
 
         labels, notes = apply_request(request, set(previous.labels), every, resolve)

@@ -29,10 +29,13 @@ class Located:
     Attributes:
         regions: indices into ``faces.regions`` (labeled regions only), ascending.
         reason: why these regions, in a sentence; or why none was found.
+        unreachable: regions of the part that have no label (`t2a.label_faces` found
+            them out of the robot's reach), so no panel can go there; ascending.
     """
 
     regions: tuple[int, ...]
     reason: str
+    unreachable: tuple[int, ...] = ()
 
     def __bool__(self) -> bool:
         return bool(self.regions)
@@ -263,6 +266,71 @@ def _sides(loc: Locator) -> Located:
     return _found(d, np.flatnonzero(pool), "the outer faces at both ends of the widest axis")
 
 
+def _back_panel(loc: Locator) -> Located:
+    d = loc.d
+    if d.size[0] == d.size[1]:
+        return Located((), "the object is as deep as it is wide: no side of it is its back")
+    depth_axis = int(np.argmin(d.size[:2]))
+    sheet = (
+        d.vertical
+        & d.labeled
+        & (d.direction // 2 == depth_axis)
+        & (d.outward >= 0.5)
+        & (d.exposed >= 0.5)
+        & (d.width >= 2)
+        & (d.fill >= 0.8)
+        & (d.z_max - d.z_min >= 0.5 * d.height)
+    )
+    if not sheet.any():
+        return Located(
+            (),
+            "no closed face covers half the height on either broad side: the object is open "
+            "at the back",
+        )
+    # The back is the broad side closed by the larger sheet; the other side is the open front.
+    sides = np.unique(d.direction[sheet])
+    closed = max(sides, key=lambda k: float(d.area[sheet & (d.direction == k)].sum()))
+    outer = np.flatnonzero(sheet & (d.direction == closed))
+    plane = float(np.average(d.centroid[outer, depth_axis], weights=d.area[outer]))
+    # Its inner faces: facing the other way, a board's thickness or so in front of it.
+    inner = (
+        d.vertical
+        & d.labeled
+        & (d.direction == (closed ^ 1))
+        & (np.abs(d.centroid[:, depth_axis] - plane) <= 2.5 * d.pitch)
+    )
+    return _found(
+        d,
+        np.flatnonzero((sheet & (d.direction == closed)) | inner),
+        "the closed sheet covering the broad side opposite the open front, "
+        f"{d.area[outer].sum():.2f} m², and its faces inside the tiers",
+    )
+
+
+def _inner_walls(loc: Locator) -> Located:
+    d = loc.d
+    pool = (
+        d.vertical
+        & (d.outward <= -0.3)
+        & (d.exposed < 0.5)
+        & (d.radial >= 0.25 * float(d.layer_radius.max()))
+    )
+    reach = np.flatnonzero(pool & d.labeled)
+    away = np.flatnonzero(pool & ~d.labeled)
+    if len(reach) == 0 and len(away) == 0:
+        return Located((), "no vertical face looks into the object from inside its walls")
+    if len(reach) == 0:
+        return Located(
+            (),
+            f"the inner walls ({len(away)} region{'s' * (len(away) > 1)}, "
+            f"{d.area[away].sum():.2f} m²) face into the object where the robot cannot "
+            "reach them: label_faces left them without a label, so no panel can go there",
+            tuple(int(i) for i in away),
+        )
+    got = _found(d, reach, "the vertical faces that face the middle from inside the walls")
+    return Located(got.regions, got.reason, tuple(int(i) for i in away))
+
+
 def _lip(d: Descriptors) -> np.ndarray:
     """Outward vertical regions confined to the top layer of cubes (a rim's outer edge)."""
     top = int(np.flatnonzero(d.layer_radius > 0).max())
@@ -396,6 +464,8 @@ FINDERS: dict[str, Callable[[Locator], Located]] = {
     "boards": _boards,
     "sides": _sides,
     "outer_walls": _outer_walls,
+    "inner_walls": _inner_walls,
+    "back_panel": _back_panel,
     "inner_bottom": _inner_bottom,
     "rim": _rim,
     "lid": _lid,

@@ -8,8 +8,9 @@ with a callback that finds each target's labels on the object.
 
 The reading is by keywords and grammar cues, not a phrase table: negations
 (no, not, without, remove, take off, leave bare...) make *remove*; "also",
-"too", "add", "as well" make *add*; "only", "just", "nothing but" and a plain
-"put panels on X" make *set* (the new full set, as in the paper's task 3).
+"too", "add", "as well", "plus" and a request that opens with "and" make
+*add*; "only", "just", "nothing but" and a plain "put panels on X" make
+*set* (the new full set, as in the paper's task 3).
 "except", "apart from" and "but" after "everything" invert the clause
 before them. Words it cannot place raise `t2a.AssignmentError` with phrasings
 that work; nothing is guessed silently.
@@ -47,6 +48,19 @@ class Selection:
     end: Literal["bottom", "top", "middle"]
     count: int = 1
     nth: int | None = None
+
+    def __post_init__(self) -> None:
+        if self.count < 1 or (self.nth is not None and self.nth < 1):
+            raise AssignmentError(
+                f"'{self.end} {self.count if self.nth is None else self.nth}' selects no level: "
+                "ask for one level or more ('the bottom two tiers'), or say "
+                "'remove all panels' to clear them."
+            )
+
+    @property
+    def wanted(self) -> int:
+        """How many levels the selection asks for (1 for an nth level or the middle)."""
+        return self.count if self.nth is None and self.end != "middle" else 1
 
     def pick(self, levels: list[tuple[int, ...]]) -> list[tuple[int, ...]]:
         """The chosen levels of levels ordered lowest first."""
@@ -109,7 +123,9 @@ class Request:
         for e in self.edits:
             names = []
             for t in e.targets:
-                if t.kind == "part":
+                if t.kind == "part" and t.select and t.part == t.select.end:
+                    names.append(str(t.select))
+                elif t.kind == "part":
                     names.append(f"{t.select} {t.part}" if t.select else str(t.part))
                 elif t.kind == "labels":
                     names.append("labels " + ", ".join(map(str, t.labels)))
@@ -120,6 +136,7 @@ class Request:
 
 
 _NUMBERS = {
+    "zero": 0,
     "one": 1,
     "two": 2,
     "three": 3,
@@ -130,6 +147,8 @@ _NUMBERS = {
     "eight": 8,
     "nine": 9,
     "ten": 10,
+    "eleven": 11,
+    "twelve": 12,
     "both": 2,
     "couple": 2,
     "pair": 2,
@@ -148,6 +167,17 @@ _ORDINALS = {
     "sixth": 6,
     "6th": 6,
 }
+
+
+def _number(word: str) -> int | None:
+    """A count written as a word ("two") or in digits ("10"), else None."""
+    if word in _NUMBERS:
+        return _NUMBERS[word]
+    if word.isdigit() and len(word) < 3:
+        return int(word)
+    return None
+
+
 _LOW = {"bottom", "lowest", "lower", "bottommost", "last"}
 _MIDDLE = {"middle", "center", "centre", "central", "midlevel"}
 #: Position words the reader cannot place on a voxel model (it has no front or left).
@@ -325,10 +355,9 @@ def _targets(words: list[str], raw: str) -> tuple[list[Target], set[int]]:
             if all(w in _NUMBERS or w.isdigit() or w in ("the", "most") for w in gap):
                 continue
         tail = words[end : end + 2]
-        count = next(
-            (_NUMBERS.get(w) or int(w) for w in tail[:1] if w in _NUMBERS or w.isdigit()), 1
-        )
-        stop = end + (1 if tail[:1] and (tail[0] in _NUMBERS or tail[0].isdigit()) else 0)
+        number = _number(tail[0]) if tail else None
+        count = 1 if number is None else number
+        stop = end + (0 if number is None else 1)
         if (
             k in selectors
             and (stop > end or words[end : end + 1] in (["one"], ["ones"], ["level"]))
@@ -377,10 +406,8 @@ def _selection(
             end_word = "top"
         elif w in _MIDDLE:
             end_word = "middle"
-        elif w in _NUMBERS:
-            count = _NUMBERS[w]
-        elif w.isdigit() and len(w) < 3:
-            count = int(w)
+        elif _number(w) is not None:
+            count = _number(w)
         elif w in _ORDINALS:
             nth = _ORDINALS[w]
         elif w not in ("the", "most", "very"):
@@ -394,15 +421,31 @@ def _selection(
         return None, start
     if end_word is None:
         end_word = "bottom"
+    return _levels(end_word, count, nth), first
+
+
+def _levels(
+    end: Literal["bottom", "top", "middle"], count: int | None, nth: int | None
+) -> Selection:
+    """The selection for an end, a count and an ordinal: "the first two" is a count of
+    two from that end, "the second (one)" the second level, "the third two" is refused."""
+    if nth is not None and count is not None and count != 1:
+        if nth != 1:
+            raise AssignmentError(
+                f"I cannot tell which levels 'the {nth} {count}' means; say 'the bottom "
+                f"{count}', 'the top {count}' or 'the level {nth} from the bottom'"
+            )
+        return Selection(end, count)
     if nth is not None:
-        return Selection(end_word, 1, nth), first
-    return Selection(end_word, count or 1), first
+        return Selection(end, 1, nth)
+    return Selection(end, 1 if count is None else count)
 
 
 def _bare_selection(words: list[str]) -> Selection | None:
     """A level named without its part ("but the lowest", "the top two")."""
     end: Literal["bottom", "top", "middle"] | None = None
-    count, nth = 1, None
+    count: int | None = None
+    nth: int | None = None
     for w in words:
         if end is None and w in _LOW:
             end = "bottom"
@@ -410,15 +453,20 @@ def _bare_selection(words: list[str]) -> Selection | None:
             end = "top"
         elif end is None and w in _MIDDLE:
             end = "middle"
-        elif w in _NUMBERS:
-            count = _NUMBERS[w]
-        elif w.isdigit() and len(w) < 3:
-            count = int(w)
+        elif _number(w) is not None:
+            count = _number(w)
         elif w in _ORDINALS:
             nth = _ORDINALS[w]
     if end is None:
         return None
-    return Selection(end, count, nth)
+    return _levels(end, count, nth)
+
+
+def _said_as_level(words: list[str]) -> bool:
+    """Whether a top or bottom word is used as a noun phrase ("the highest (one)")."""
+    return any(
+        w in _LOW | _HIGH and i > 0 and words[i - 1] in ("the", "very") for i, w in enumerate(words)
+    )
 
 
 def _unplaceable(words: list[str]) -> list[str]:
@@ -447,12 +495,16 @@ def _unplaceable(words: list[str]) -> list[str]:
 
 
 def _anaphora(target: Target, last_part: str | None) -> Target:
-    """Resolve "the top one" to a level of the part named before (or the part "top")."""
+    """Resolve "the top one" to a level of the part named before.
+
+    With no part named before it stays a level of the part word "top" or "bottom":
+    the object decides what that is (its top, or the top level of its shelves).
+    """
     if target.kind != "part" or not (target.part or "").startswith("~"):
         return target
     end = str(target.part)[1:]
     if last_part is None:
-        return Target("part", part=end, text=target.text)
+        return Target("part", part=end, select=target.select, text=target.text)
     return Target("part", part=last_part, select=target.select, text=target.text)
 
 
@@ -498,7 +550,8 @@ def parse_request(text: str) -> Request:
     last_part: str | None = None
     prev_op: Op | None = None
     prev_universal = False
-    for mark, clause in _clauses(text):
+    clauses = _clauses(text)
+    for k, (mark, clause) in enumerate(clauses):
         words = tokens(clause)
         odd = _unplaceable(words)
         if odd:
@@ -513,6 +566,11 @@ def parse_request(text: str) -> Request:
             level = _bare_selection(words)
             if level is not None:
                 targets = [Target("part", part=last_part, select=level, text=str(level))]
+        elif not targets and _said_as_level(words):
+            # "the uppermost one" with no part before: a level of the part word itself.
+            level = _bare_selection(words)
+            if level is not None and level.end != "middle":
+                targets = [Target("part", part=level.end, select=level, text=str(level))]
         for t in targets:
             if t.kind == "part" and t.part not in ("top", "bottom"):
                 last_part = t.part
@@ -521,6 +579,9 @@ def parse_request(text: str) -> Request:
             bool(set(words) & _UNIVERSAL) or "the" in words or bool(set(words) & _NEGATIONS)
         )
         op, explicit = _op(words)
+        if not explicit and not mark and prev_op is None and words[:1] == ["and"]:
+            # "and the legs" as a whole request continues the current design: add.
+            op, explicit = "add", True
         if mark == "!" and prev_op is not None:
             op = "set" if prev_op == "remove" else "remove"
         elif mark == "," and not explicit and prev_op is not None:
@@ -554,6 +615,9 @@ def parse_request(text: str) -> Request:
             edits.append(Edit(op, tuple(targets), clause))
             prev_op = op
             prev_universal = any(t.kind == "all" for t in targets) or bool(set(words) & _UNIVERSAL)
+        elif explicit and k + 1 < len(clauses) and clauses[k + 1][0] == ",":
+            # "as well, the legs": the operation carries to the list that follows.
+            prev_op = op
         elif explicit and op != "remove":
             raise AssignmentError(
                 f"I understood that you want to {op} panels in {text!r}, but not where. "

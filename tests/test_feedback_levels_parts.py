@@ -1,0 +1,215 @@
+"""Feedback on levels, on parts beyond the panelled ones, and on wrong input types.
+
+Levels said without a part ("the top one"), requests that continue the design
+("and the legs"), level counts that are zero or more than exist, a shelf's
+back, a container's inner walls (reachable or not), and arguments of the
+wrong type. The phrasings here are written for these tests only.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+import t2a
+from assign_objects import OBJECTS, build, labels_of, parts_of
+
+
+def _design(name, prompt, boxes=None):
+    grid, faces = build(boxes if boxes is not None else OBJECTS[name]())
+    return grid, faces, t2a.assign(prompt, faces, grid=grid)
+
+
+def _levels(faces, labels):
+    return sorted(labels, key=lambda label: faces.region(label).centroid[2])
+
+
+# --- "the top one" with no part named before -----------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("text", "keep"),
+    [
+        ("I'd rather not have the top one", slice(None, -1)),
+        ("drop the uppermost one please", slice(None, -1)),
+        ("skip the bottom one", slice(1, None)),
+        ("leave the lowest two bare", slice(2, None)),
+        ("just the top, please", slice(-1, None)),
+    ],
+)
+def test_a_bare_level_word_names_a_level_of_the_boards(text, keep):
+    grid, faces, a = _design("shelf", "a bookcase")
+    levels = _levels(faces, a.labels)
+    b = t2a.feedback(a, text, faces, grid=grid)
+    assert set(b.labels) == set(levels[keep])
+
+
+def test_a_bare_level_word_is_the_whole_part_on_objects_without_levels():
+    grid, faces, a = _design("lamp", "a lamp")
+    b = t2a.feedback(a, "I'd rather not have the top one", faces, grid=grid)
+    assert not labels_of(faces, "shade") & set(b.labels)
+    grid, faces, a = _design("table", "a table")
+    c = t2a.feedback(a, "the top one alone is fine", faces, grid=grid)
+    assert parts_of(faces, c.labels) == {"tabletop"}
+
+
+def test_not_the_top_one_on_a_real_bookcase(shared_meshes):
+    mesh = t2a.normalize(t2a.load_mesh(shared_meshes / "cube_bookcase.obj"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", t2a.T2AWarning)
+        grid = t2a.voxelize(mesh, 0.1)
+        faces = t2a.label_faces(grid)
+    a = t2a.assign("a cube bookcase", faces, grid=grid)
+    levels = {}
+    for label in a.labels:
+        levels.setdefault(round(faces.region(label).centroid[2], 3), set()).add(label)
+    assert len(levels) >= 3
+    b = t2a.feedback(a, "we can do without the highest one", faces, grid=grid)
+    assert set(b.labels) == set(a.labels) - levels[max(levels)]
+    # The bookcase is open at the back and the front: there is no back to find.
+    with pytest.raises(t2a.AssignmentError, match="open at the back"):
+        t2a.feedback(a, "the rear could use panels too", faces, grid=grid)
+
+
+# --- requests that continue the design -----------------------------------------------
+
+
+@pytest.mark.parametrize("text", ["and the legs", "And the legs, please.", "plus the legs"])
+def test_a_leading_and_or_plus_adds(text):
+    grid, faces, a = _design("table", "a table")
+    b = t2a.feedback(a, text, faces, grid=grid)
+    assert set(a.labels) < set(b.labels)
+    assert "tabletop" in parts_of(faces, b.labels) and "leg" in parts_of(faces, b.labels)
+
+
+def test_as_well_as_adds():
+    grid, faces, a = _design("chair", "a chair")
+    b = t2a.feedback(a, "as well, the legs", faces, grid=grid)
+    assert parts_of(faces, b.labels) == {"seat", "backrest", "leg"}
+
+
+def test_and_after_a_clause_keeps_that_clause_operation():
+    grid, faces, a = _design("chair", "a chair")
+    b = t2a.feedback(a, "no panels on the seat, and the backrest", faces, grid=grid)
+    assert b.labels == ()
+
+
+# --- counting levels --------------------------------------------------------------------
+
+
+def test_the_first_n_levels_are_n_levels():
+    grid, faces, a = _design("shelf", "a bookcase")
+    levels = _levels(faces, a.labels)
+    assert len(levels) == 4
+    b = t2a.feedback(a, "the first three boards and that's it", faces, grid=grid)
+    assert set(b.labels) == set(levels[:3])
+    c = t2a.feedback(a, "just the first two layers from the top", faces, grid=grid)
+    assert set(c.labels) == set(levels[-2:])
+    d = t2a.feedback(a, "only the second one from the bottom", faces, grid=grid)
+    assert set(d.labels) == {levels[1]}
+
+
+@pytest.mark.parametrize("text", ["keep only the lowest 0 boards", "the top zero shelves only"])
+def test_zero_levels_are_refused(text):
+    grid, faces, a = _design("shelf", "a bookcase")
+    with pytest.raises(t2a.AssignmentError, match=r"selects no level.*remove all panels"):
+        t2a.feedback(a, text, faces, grid=grid)
+
+
+def test_more_levels_than_exist_warn_and_say_how_many():
+    grid, faces, a = _design("shelf", "a bookcase")
+    with pytest.warns(t2a.T2AWarning, match="only 4 levels"):
+        b = t2a.feedback(a, "panels on the lowest seven tiers only", faces, grid=grid)
+    assert set(b.labels) == set(a.labels)
+    assert any("only 4 levels" in note for note in b.notes)
+
+
+def test_a_coarse_bookcase_with_one_tier_warns(shared_meshes):
+    mesh = t2a.normalize(t2a.load_mesh(shared_meshes / "cube_bookcase.obj"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", t2a.T2AWarning)
+        grid = t2a.voxelize(mesh, 0.25)
+        faces = t2a.label_faces(grid)
+    a = t2a.assign("a cube bookcase", faces, grid=grid)
+    with pytest.warns(t2a.T2AWarning, match=r"only 1 level .*finer pitch"):
+        t2a.feedback(a, "the two lowest shelves only", faces, grid=grid)
+
+
+# --- a shelf's back ------------------------------------------------------------------
+
+
+def test_the_back_of_a_shelf_can_be_added_and_removed():
+    grid, faces, a = _design("shelf", "a bookcase")
+    b = t2a.feedback(a, "please cover the rear as well", faces, grid=grid)
+    added = set(b.labels) - set(a.labels)
+    assert added and all("back" in faces.region(label).parts for label in added)
+    # The largest added face is the outer back sheet, facing away from the front.
+    outer = max(added, key=lambda label: faces.region(label).area)
+    assert "back" in faces.region(outer).parts and faces.region(outer).direction == "+y"
+    assert "back" in b.parts
+    c = t2a.feedback(b, "actually leave the back bare", faces, grid=grid)
+    assert set(c.labels) == set(a.labels)
+
+
+# --- containers ------------------------------------------------------------------------
+
+
+def _inward(faces, labels):
+    for label in labels:
+        r = faces.region(label)
+        axis = {"x": 0, "y": 1}[r.direction[1]]
+        sign = 1 if r.direction[0] == "+" else -1
+        centre = np.mean([faces.region(x).centroid for x in faces.labels], axis=0)
+        yield sign * (centre[axis] - r.centroid[axis]) > 0
+
+
+def test_reachable_inner_walls_of_a_bin_can_get_panels():
+    grid, faces, a = _design("trash can", "a waste bin")
+    b = t2a.feedback(a, "line the interior walls with panels too", faces, grid=grid)
+    added = set(b.labels) - set(a.labels)
+    assert added and all(_inward(faces, added))
+    assert "inner wall" in b.parts
+    only = t2a.feedback(a, "only the inside please", faces, grid=grid)
+    assert set(only.labels) == added
+
+
+def _deep_narrow_bin():
+    """Walls 0.55 m high around a 0.1 m gap: the robot cannot reach inside."""
+    return [
+        ("bottom", (0, 4, 0, 4, 0, 1)),
+        ("wall", (0, 4, 0, 1, 1, 12)),
+        ("wall", (0, 4, 3, 4, 1, 12)),
+        ("wall", (0, 1, 1, 3, 1, 12)),
+        ("wall", (3, 4, 1, 3, 1, 12)),
+    ]
+
+
+def test_unreachable_inner_walls_are_explained():
+    grid, faces, a = _design("trash can", "a waste bin", _deep_narrow_bin())
+    with pytest.raises(t2a.AssignmentError, match="cannot be reached by the robot"):
+        t2a.feedback(a, "could the inside walls get panels", faces, grid=grid)
+
+
+def test_a_planter_panels_its_bottom_and_a_trash_can_does_not():
+    _g, faces, planter = _design("trash can", "a planter for tomatoes")
+    assert planter.parts == ("wall", "bottom")
+    _grid, _faces, bin_ = _design("trash can", "a kitchen trash can")
+    assert bin_.parts == ("wall",)
+    (floor,) = set(planter.labels) - set(bin_.labels)
+    assert faces.region(floor).direction == "+z" and faces.region(floor).parts == ("bottom",)
+    assert all(faces.region(label).direction != "+z" for label in bin_.labels)
+
+
+# --- wrong types -------------------------------------------------------------------------
+
+
+def test_a_prompt_or_request_that_is_not_text_says_it_must_be_a_string():
+    grid, faces, a = _design("chair", "a chair")
+    with pytest.raises(t2a.PromptError, match=r"must be a string.*got int"):
+        t2a.assign(42, faces, grid=grid)
+    with pytest.raises(t2a.AssignmentError, match=r"must be a string.*got int"):
+        t2a.feedback(a, 42, faces, grid=grid)
+    with pytest.raises(t2a.AssignmentError, match=r"must be a string.*got NoneType"):
+        t2a.feedback(a, None, faces, grid=grid)
