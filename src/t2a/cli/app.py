@@ -51,10 +51,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (T2AError, ValidationError) as exc:
         if args.debug:
             raise
-        message = str(exc).splitlines()
-        text = " ".join(line.strip() for line in message if line.strip())
+        if isinstance(exc, ValidationError):
+            text = describe_validation_error(exc)
+        else:
+            text = " ".join(line.strip() for line in str(exc).splitlines() if line.strip())
         print(f"t2a: error: {text}", file=sys.stderr)
         return 2
+
+
+def describe_validation_error(exc: ValidationError) -> str:
+    """One line per problem of an invalid model: the field (as a flag for run options),
+    what is wrong and the value given."""
+    problems = []
+    for error in exc.errors():
+        loc = ".".join(str(part) for part in error["loc"]) or "value"
+        if exc.title == "DesignOptions" and len(error["loc"]) == 1:
+            loc = "--" + str(error["loc"][0]).replace("_", "-")
+        given = error.get("input")
+        shown = "" if isinstance(given, (dict, list)) else f" (got {given!r})"
+        problems.append(f"{loc}: {error['msg'].lower()}{shown}")
+    what = "option" if exc.title == "DesignOptions" else exc.title
+    return f"invalid {what}: " + "; ".join(problems)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -53,8 +54,23 @@ def run(args: argparse.Namespace) -> int:
         options["vlm"] = args.vlm
     if args.model:
         options["model"] = args.model
+
+    def progress(done: int, total: int, r: Any) -> None:
+        verdict = "error: " + r.error if r.error else ("agrees" if r.agrees else "disagrees")
+        seconds = sum(r.timings.values())
+        print(
+            f"t2a: bench [{done}/{total}] {r.object} x {r.assigner}: {verdict} ({seconds:.1f} s)",
+            file=sys.stderr,
+            flush=True,
+        )
+
     results = run_bench(
-        args.manifest, assigners, workers=args.workers, ray_address=args.ray, **options
+        args.manifest,
+        assigners,
+        workers=args.workers,
+        ray_address=args.ray,
+        progress=progress,
+        **options,
     )
     write_results(results, args.out)
     if args.json:

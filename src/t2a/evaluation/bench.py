@@ -13,8 +13,8 @@ from __future__ import annotations
 import json
 import os
 import warnings
-from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -55,7 +55,7 @@ def _job(args: tuple[BenchObject, str | None, str, dict[str, Any]]) -> BenchResu
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            opts = {**options, "assigner": assigner}
+            opts = {**options, **obj.options, "assigner": assigner}
             if mesh_path is not None:
                 if obj.up:
                     opts["up"] = obj.up
@@ -90,6 +90,7 @@ def run_bench(
     *,
     workers: int | None = None,
     ray_address: str | None = None,
+    progress: Callable[[int, int, BenchResult], None] | None = None,
     **options: Any,
 ) -> list[BenchResult]:
     """Design every manifest object with every assigner.
@@ -100,6 +101,7 @@ def run_bench(
         workers: processes (default: the CPU count; 1 runs in this process).
         ray_address: run the jobs on this Ray cluster (``"auto"`` or ``"local"``
             for a local instance) instead of local processes.
+        progress: called with ``(done, total, result)`` as each job finishes.
         **options: `t2a.pipeline.options.DesignOptions` fields for every job
             (e.g. ``check_robot=False``).
 
@@ -113,13 +115,26 @@ def run_bench(
         path = manifest.mesh_path(obj)
         for assigner in assigners:
             jobs.append((obj, str(path) if path else None, assigner, dict(options)))
+    report = progress or (lambda done, total, result: None)
     if ray_address is not None:
-        return _run_ray(jobs, ray_address)
+        results = _run_ray(jobs, ray_address)
+        for i, r in enumerate(results):
+            report(i + 1, len(jobs), r)
+        return results
     workers = workers or os.cpu_count() or 1
     if workers <= 1 or len(jobs) <= 1:
-        return [_job(j) for j in jobs]
+        results = []
+        for j in jobs:
+            results.append(_job(j))
+            report(len(results), len(jobs), results[-1])
+        return results
     with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
-        return list(pool.map(_job, jobs))
+        futures = {pool.submit(_job, j): i for i, j in enumerate(jobs)}
+        slots: list[BenchResult | None] = [None] * len(jobs)
+        for done, future in enumerate(as_completed(futures), start=1):
+            slots[futures[future]] = future.result()
+            report(done, len(jobs), future.result())
+    return [r for r in slots if r is not None]
 
 
 def _run_ray(jobs: list[Any], address: str) -> list[BenchResult]:

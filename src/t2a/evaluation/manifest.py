@@ -19,7 +19,9 @@ first geometric predicate in ``parts`` it meets (``direction``: one of
 height), or ``"other"``. The assignment *agrees* when the set of parts it
 covers is one of ``acceptable`` and none is ``forbidden``. ``min_levels``
 optionally asks a part to be covered at several distinct heights (a
-bookcase's boards). ``mesh`` paths are relative to the manifest file.
+bookcase's boards). ``mesh`` paths are relative to the manifest file;
+``options`` are `t2a.DesignOptions` fields for that object alone (for example
+``{"cubes": 16}`` for a tall bookcase whose tiers need more cubes).
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from __future__ import annotations
 import json
 from importlib import resources
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
@@ -71,6 +73,9 @@ class BenchObject(BaseModel):
     forbidden: tuple[str, ...] = ()
     parts: dict[str, Predicate] = Field(default_factory=dict)
     min_levels: dict[str, int] = Field(default_factory=dict)
+    options: dict[str, Any] = Field(
+        default_factory=dict, description="`t2a.DesignOptions` fields for this object"
+    )
 
 
 class Manifest(BaseModel):

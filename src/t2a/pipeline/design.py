@@ -82,6 +82,8 @@ class Design:
         self.stability: Any = None
         self.feasibility: Any = None
         self.timings: dict[str, float] = {}
+        # labels -> (plan, stability, feasibility): undo and repeated requests reuse them
+        self._checked: dict[tuple[int, ...], tuple[Any, Any, Any]] = {}
         self._log_dir = Path(tempfile.mkdtemp(prefix="t2a-vlm-"))
 
     # --- construction -----------------------------------------------------------------
@@ -101,7 +103,7 @@ class Design:
             PromptError: an empty prompt.
             StageError: a stage failed; ``.stage`` names it, the cause is chained.
         """
-        design = cls(_check_prompt(prompt), DesignOptions(**options))
+        design = cls(_check_prompt(prompt), _checked_options(options))
         design._run(None, progress or _quiet)
         return design
 
@@ -116,7 +118,7 @@ class Design:
     ) -> Design:
         """Run the pipeline on a mesh file; ``prompt`` says what the object is."""
         path = Path(path)
-        opts = DesignOptions(**{**options, "generator": "file", "mesh_file": path.name})
+        opts = _checked_options({**options, "generator": "file", "mesh_file": path.name})
         design = cls(_check_prompt(prompt), opts)
         design._run(path, progress or _quiet)
         return design
@@ -205,6 +207,10 @@ class Design:
 
         assert self.grid is not None and self.faces is not None
         opts = self.options
+        labels = self.assignment.labels
+        if labels in self._checked:
+            self.plan, self.stability, self.feasibility = self._checked[labels]
+            return
         with self._stage("plan", progress):
             if replan and self.plan is not None:
                 self.plan = t2a.replan_panels(self.plan, self.grid, self.faces, self.assignment)
@@ -217,6 +223,7 @@ class Design:
         if opts.check_robot:
             with self._stage("check", progress):
                 self.feasibility = t2a.check_plan(self.plan, opts.cell)
+        self._checked[labels] = (self.plan, self.stability, self.feasibility)
 
     # --- the conversation ----------------------------------------------------------------
     @property
@@ -339,7 +346,22 @@ class Design:
         return f"<div><div>{pics}</div><table>{rows}</table></div>"
 
 
+def _checked_options(options: dict[str, Any]) -> DesignOptions:
+    """Options whose backend names all exist, checked before any stage runs."""
+    from t2a.plugins import get_assigner, get_generator, get_renderer, get_vlm
+
+    opts = DesignOptions(**options)
+    get_generator(opts.generator)
+    get_renderer(opts.renderer)
+    get_assigner(opts.assigner)
+    if opts.assigner == "vlm" and opts.vlm is not None:
+        get_vlm(opts.vlm)
+    return opts
+
+
 def _check_prompt(prompt: str) -> str:
-    if not isinstance(prompt, str) or not prompt.strip():
+    if not isinstance(prompt, str):
+        raise PromptError(f"the prompt must be text, got {type(prompt).__name__}")
+    if not prompt.strip():
         raise PromptError("the prompt is empty; say what to build, e.g. 'make me a chair'")
     return prompt.strip()
