@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from t2a.errors import GeneratorError
+from t2a.errors import GeneratorError, PromptError
 from t2a.models import Mesh
 from t2a.plugins.registry import get_generator
 
@@ -28,10 +28,15 @@ def generate(prompt: str, generator: str = "parametric", seed: int = 0, **option
         metres on the ground).
 
     Raises:
-        PromptError: the prompt is empty or cannot be read.
+        PromptError: the prompt is not a str, is empty or cannot be read.
         UnknownBackendError: no generator has that name.
         GeneratorError: the generator failed or returned something that is not a mesh.
     """
+    if not isinstance(prompt, str):
+        raise PromptError(
+            f"the prompt must be text (a str) saying what to make, e.g. 'a chair'; got "
+            f"{type(prompt).__name__} {prompt!r:.60}"
+        )
     backend = get_generator(generator)
     mesh = backend.generate(prompt, seed=seed, **options)
     if not isinstance(mesh, Mesh):

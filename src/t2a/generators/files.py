@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import fnmatch
 import io
+import os
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, get_args
@@ -95,10 +96,16 @@ def load_mesh(
         ``parts`` is given, ``part_names``/``face_part``.
 
     Raises:
-        MeshError: the file is missing, of an unsupported type, unreadable,
+        MeshError: ``path`` is not a str or path; the file is missing, of an
+            unsupported type, unreadable,
             holds no triangles, or has non-finite coordinates; or a ``parts``
             pattern matches no group.
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise MeshError(
+            f"the mesh path must be a file path (str or pathlib.Path); got "
+            f"{type(path).__name__} {path!r:.60}"
+        )
     p = Path(path)
     if not p.exists():
         raise MeshError(f"no mesh file at {str(p)!r}; check the path")

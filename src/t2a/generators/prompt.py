@@ -15,8 +15,9 @@ raises `t2a.PromptError` listing the objects it knows.
 
 from __future__ import annotations
 
+import math
 import re
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict
@@ -308,7 +309,29 @@ _FEATURES: dict[str, tuple[str, bool]] = {
     "footrest": ("stretchers", True),
     "pedestal": ("pedestal", True),
     "shelf": ("shelf", True),
+    "leg": ("legs", True),
+    "legless": ("legs", False),
+    "bar": ("bar height", True),
+    "pub": ("bar height", True),
+    # parts the reader recognises although no builder makes them (see `Request.features`)
+    "drawer": ("drawers", True),
+    "door": ("doors", True),
+    "cabinet": ("doors", True),
+    "wheel": ("wheels", True),
+    "caster": ("wheels", True),
+    "castor": ("wheels", True),
+    "cushion": ("cushion", True),
+    "pillow": ("cushion", True),
+    "upholstered": ("cushion", True),
+    "padded": ("cushion", True),
+    "handle": ("handles", True),
+    "knob": ("handles", True),
+    "headrest": ("headrest", True),
+    "mirror": ("mirror", True),
 }
+
+#: Categories that have a bar-height variant ("a bar table" is about 1.05 m tall).
+BAR_HEIGHT_CATEGORIES = ("chair", "stool", "table")
 
 # Nouns that numbers count: stem -> count name.
 _COUNT_NOUNS: dict[str, str] = {
@@ -400,16 +423,72 @@ def _tokens(text: str) -> list[str]:
     """Lower-case word stems, numbers (as decimal strings) and ``,`` for punctuation."""
     t = text.lower().replace("é", "e").replace("è", "e")
     t = re.sub(r"\bw/o\b", " without ", t)
+    t = re.sub(r"(?<![\d.])(\d+(?:\.\d+)?)e([+-]?\d+)(?![\d.])", _expand_exponent(text), t)
+    t = re.sub(r"(?<![\d.,])(\d+),(\d+)(?![\d,])" + _UNIT_AHEAD, _decimal_comma(text), t)
+    negative = re.search(r"(?<![\w.])[-−–]\d+(?:[.,]\d+)?" + _UNIT_AHEAD, t)
+    if negative:
+        raise PromptError(
+            f"{text!r} states a negative size ({negative.group(0).strip()}); sizes are "
+            f"lengths, so give a positive number with its unit, e.g. '30 cm tall'"
+        )
     t = re.sub(r"(\d)\s*(?:\"|”|″|'')", r"\1 inch ", t)
     t = re.sub(r"(\d)\s*(?:'|’|′)(?![a-z])", r"\1 ft ", t)
     t = re.sub(r"(\d)\s*[x×*]\s*(?=\d)", r"\1 by ", t)
     t = re.sub(r"(\d)\s*(?:x|×)\s+", r"\1 by ", t)
+    t = re.sub(r"(\d\s*(?:m|cm|mm|in|ft|inch|inches|metres?|meters?))x(?=\s*\d)", r"\1 x ", t)
     t = re.sub(r"(\d)([a-z])", r"\1 \2", t)
     t = re.sub(r"([a-z])(\d)", r"\1 \2", t)
     t = re.sub(r"(?<!\d)\.|\.(?!\d)", " , ", t)
-    raw = re.findall(r"\d+(?:\.\d+)?|[a-z]+|[,;:!?()\[\]]", t)
-    words = ["," if w in _PUNCT else _stem(w) for w in raw]
-    return _numbers_to_digits(words)
+    raw = re.findall(r"\d+(?:\.\d+)?|[a-z]+|[,;:!?()\[\]×*]", t)
+    words = ["," if w in _PUNCT else "x" if w in "×*" else _stem(w) for w in raw]
+    return _numbers_to_digits(_times_to_by(words))
+
+
+def _times_to_by(words: list[str]) -> list[str]:
+    """ "2 m x 1 m" -> "2 m by 1 m": an "x" between a size and a number joins them."""
+    out = list(words)
+    for k in range(1, len(out) - 1):
+        before = out[k - 1]
+        if out[k] == "x" and _is_number(out[k + 1]) and (_is_number(before) or before in _UNITS):
+            out[k] = "by"
+    return out
+
+
+_UNIT_AHEAD = (
+    r"(?=\s*(?:m|cm|mm|in|inch|inches|ft|foot|feet|metres?|meters?|centimetres?|"
+    r"centimeters?|millimetres?|millimeters?)(?![a-z])|\s*[\"”″'’′])"
+)
+
+
+def _expand_exponent(text: str) -> Callable[[re.Match[str]], str]:
+    """A replacement that writes "1e3" as "1000" (refusing numbers too large to read)."""
+
+    def expand(match: re.Match[str]) -> str:
+        value = float(match.group(0))
+        if not math.isfinite(value) or value > 1e6:
+            raise PromptError(
+                f"{text!r} states the number {match.group(0)}, which is too large to be a "
+                f"size; say the size in m, cm, mm, inches or feet (e.g. '80 cm tall')"
+            )
+        return f"{value:.9f}".rstrip("0").rstrip(".") or "0"
+
+    return expand
+
+
+def _decimal_comma(text: str) -> Callable[[re.Match[str]], str]:
+    """A replacement for "1,5 m" -> "1.5 m" that refuses "1,500 m" (a decimal or a thousand?)."""
+
+    def convert(match: re.Match[str]) -> str:
+        whole, frac = match.group(1), match.group(2)
+        if len(frac) == 3:
+            raise PromptError(
+                f"{text!r} states {whole},{frac}, which reads as {whole}{frac} with a thousands "
+                f"comma or {whole}.{frac} with a decimal comma; write it without the comma "
+                f"({whole}{frac}) or with a decimal point ({whole}.{frac})"
+            )
+        return f"{whole}.{frac}"
+
+    return convert
 
 
 def _numbers_to_digits(words: list[str]) -> list[str]:
@@ -460,7 +539,11 @@ class Request(BaseModel):
             large, deep, shallow, long.
         counts: "tiers" and/or "legs" if the prompt gives a number of them.
         features: parts asked for (True) or refused (False): armrests, back,
-            lid, stretchers, pedestal, shelf.
+            lid, stretchers, pedestal, shelf, legs, "bar height", and parts
+            no builder makes (drawers, doors, wheels, cushion, handles,
+            headrest, mirror), so that the builder can say it ignored them.
+        feature_words: for each feature, the prompt's words that set it
+            ("without leg", "drawer"; a name's preset in parentheses).
         sizes: stated sizes in metres under height, width, depth, length,
             diameter, or size (a size with no dimension word).
     """
@@ -475,6 +558,7 @@ class Request(BaseModel):
     adjectives: tuple[str, ...] = ()
     counts: dict[str, int] = {}
     features: dict[str, bool] = {}
+    feature_words: dict[str, str] = {}
     sizes: dict[str, float] = {}
 
     def has(self, adjective: str) -> bool:
@@ -509,7 +593,12 @@ def read_request(text: str) -> Request:
         PromptError: the prompt is empty, names no known object, or states an
             impossible size or count.
     """
-    if not isinstance(text, str) or not text.strip():
+    if not isinstance(text, str):
+        raise PromptError(
+            f"the prompt must be text (a str) describing the object, e.g. 'a chair'; "
+            f"got {type(text).__name__} {text!r:.60}"
+        )
+    if not text.strip():
         raise PromptError(
             "the prompt is empty; describe the object to build, e.g. 'a chair' or "
             "'a shelf with two tiers'"
@@ -525,9 +614,16 @@ def read_request(text: str) -> Request:
     category, preset = _CATEGORY_WORDS.get(phrase) or _HINTS[phrase]
     used.update(range(start, end))
     features = dict(preset.get("features", {}))
-    features.update(_read_features(words, used))
+    feature_words = dict.fromkeys(features, f"({phrase})")
+    read, read_words = _read_features(words, used)
+    features.update(read)
+    feature_words.update(read_words)
     if category in ("shelf",):
         features.pop("shelf", None)
+        feature_words.pop("shelf", None)
+    variant = preset.get("variant")
+    if features.get("bar height") and category in BAR_HEIGHT_CATEGORIES:
+        variant = "bar"
     adjectives = list(preset.get("adjectives", ()))
     shape = preset.get("shape")
     for i, w in enumerate(words):
@@ -543,11 +639,12 @@ def read_request(text: str) -> Request:
         text=text,
         category=category,
         matched=phrase,
-        variant=preset.get("variant"),
+        variant=variant,
         shape=shape,
         adjectives=tuple(adjectives),
         counts=merged_counts,
         features=features,
+        feature_words=feature_words,
         sizes=sizes,
     )
 
@@ -591,20 +688,25 @@ def _after_preposition(words: list[str], start: int) -> bool:
     return False
 
 
-def _read_features(words: list[str], used: set[int]) -> dict[str, bool]:
+def _read_features(words: list[str], used: set[int]) -> tuple[dict[str, bool], dict[str, str]]:
+    """Parts asked for or refused, and the words that said so ("without leg")."""
     found: dict[str, bool] = {}
+    said: dict[str, str] = {}
     for i, w in enumerate(words):
         if i in used or w not in _FEATURES:
             continue
         name, value = _FEATURES[w]
+        phrase = w
         for j in range(i - 1, max(i - 6, -1), -1):
             if words[j] in _SCOPE_BREAKS:
                 break
             if words[j] in _NEGATORS:
                 value = not value
+                phrase = " ".join(words[j : i + 1])
                 break
         found[name] = value
-    return found
+        said[name] = phrase
+    return found, said
 
 
 def _read_counts(words: list[str], used: set[int], text: str) -> tuple[dict[str, int], set[int]]:

@@ -4,24 +4,35 @@
 `t2a.Mesh` in metres, z up, standing on z = 0, with a part name on every face
 (seat, backrest, leg, tabletop, shade, shelf, wall, ...). The seed varies
 proportions within plausible ranges; the same prompt and seed give the same
-mesh.
+mesh. Sizes the prompt states are built exactly (or refused, see
+`sizing.LIMITS`); parts it asks for (or refuses) that a category cannot
+honour are named in a `t2a.T2AWarning` (see `OPTIONAL_PARTS`, `ignored_features`).
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 
 import numpy as np
 
-from t2a.errors import PromptError
+from t2a.errors import PromptError, T2AWarning
 from t2a.generators.parametric import lighting, seating, storage, tables, vessels
 from t2a.generators.parametric.parts import PartsBuilder
+from t2a.generators.parametric.sizing import Dims
 from t2a.generators.prompt import CATEGORIES, Request, read_request
 from t2a.models import Mesh
 
-__all__ = ["BUILDERS", "PartsBuilder", "build_mesh"]
+__all__ = [
+    "BUILDERS",
+    "BUILT_PARTS",
+    "OPTIONAL_PARTS",
+    "PartsBuilder",
+    "build_mesh",
+    "ignored_features",
+]
 
-Builder = Callable[[Request, np.random.Generator, PartsBuilder], None]
+Builder = Callable[[Request, np.random.Generator, PartsBuilder], Dims]
 
 #: Category -> function that adds the object's parts to a builder.
 BUILDERS: dict[str, Builder] = {
@@ -41,6 +52,68 @@ BUILDERS: dict[str, Builder] = {
 
 assert set(BUILDERS) == set(CATEGORIES)
 
+_LEGGED = ("chair", "stool", "bench", "table", "coffee table", "desk")
+
+#: Category -> the `Request.features` its builder follows either way (with or without).
+OPTIONAL_PARTS: dict[str, frozenset[str]] = {
+    "chair": frozenset({"armrests", "back", "stretchers", "bar height"}),
+    "stool": frozenset({"back", "stretchers", "bar height"}),
+    "bench": frozenset({"armrests", "back", "stretchers"}),
+    "table": frozenset({"shelf", "pedestal", "stretchers", "bar height"}),
+    "coffee table": frozenset({"shelf", "pedestal", "stretchers"}),
+    "desk": frozenset({"stretchers"}),
+    "lamp": frozenset(),
+    "shelf": frozenset({"back"}),
+    "trash can": frozenset({"lid"}),
+    "bowl": frozenset(),
+    "vase": frozenset(),
+    "box": frozenset({"lid"}),
+}
+
+#: Category -> features it always has (asking for them is fine, refusing them is ignored).
+BUILT_PARTS: dict[str, frozenset[str]] = {
+    c: frozenset({"legs"} if c in _LEGGED else set()) for c in CATEGORIES
+}
+
+assert set(OPTIONAL_PARTS) == set(CATEGORIES)
+
+
+def ignored_features(request: Request) -> dict[str, str]:
+    """The features of ``request`` its category's builder does not honour.
+
+    A feature is honoured when the builder follows it either way
+    (`OPTIONAL_PARTS`), or when the prompt asks for what is built anyway: a
+    part the category always has (`BUILT_PARTS`, e.g. a chair's legs) or the
+    absence of one it never has ("a bowl without a lid").
+
+    Returns:
+        Feature name -> the prompt's words that asked for it, e.g.
+        ``{"legs": "without leg"}`` for "a chair without legs".
+    """
+    optional = OPTIONAL_PARTS[request.category]
+    always = BUILT_PARTS[request.category]
+    return {
+        name: request.feature_words.get(name, name)
+        for name, wanted in request.features.items()
+        if name not in optional and wanted != (name in always)
+    }
+
+
+def _warn_ignored(request: Request) -> None:
+    ignored = ignored_features(request)
+    if not ignored:
+        return
+    said = ", ".join(f"{name} ({words!r})" for name, words in ignored.items())
+    warnings.warn(
+        f"{request.text!r}: the parametric generator cannot honour {said} for a "
+        f"{request.category} and builds it without that change. It can vary: "
+        f"{', '.join(sorted(OPTIONAL_PARTS[request.category])) or 'no optional parts'}. "
+        f"For other designs bring your own mesh (generator 'file') or use a text-to-3D "
+        f"generator ('meshy', 'http')",
+        T2AWarning,
+        stacklevel=3,
+    )
+
 
 def build_mesh(prompt: str | Request, *, seed: int = 0, sections: int = 32) -> Mesh:
     """Build the mesh of an everyday object.
@@ -55,7 +128,13 @@ def build_mesh(prompt: str | Request, *, seed: int = 0, sections: int = 32) -> M
         with ``part_names``/``face_part`` set and ``source`` "parametric".
 
     Raises:
-        PromptError: the prompt is empty or names no object this generator knows.
+        PromptError: the prompt is empty, not text, names no object this generator
+            knows, or states a size outside the category's `sizing.LIMITS`.
+
+    Warns:
+        T2AWarning: the prompt asks for a part (or its absence) the category
+            cannot honour ("a desk with drawers", "a chair without legs"); see
+            `ignored_features`.
     """
     request = prompt if isinstance(prompt, Request) else read_request(prompt)
     if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
@@ -64,5 +143,7 @@ def build_mesh(prompt: str | Request, *, seed: int = 0, sections: int = 32) -> M
         raise PromptError(f"sections must be at least 6, got {sections}")
     rng = np.random.default_rng(int(seed))
     builder = PartsBuilder(sections=sections)
-    BUILDERS[request.category](request, rng, builder)
-    return builder.build(source="parametric")
+    dims = BUILDERS[request.category](request, rng, builder)
+    _warn_ignored(request)
+    fit = {name: getattr(dims, name) for name in dims.stated}
+    return builder.build(source="parametric", fit=fit)

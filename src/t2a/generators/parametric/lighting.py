@@ -9,7 +9,7 @@ import numpy as np
 
 from t2a.generators.parametric.layout import circle_points
 from t2a.generators.parametric.parts import PartsBuilder
-from t2a.generators.parametric.sizing import resolve, uniform
+from t2a.generators.parametric.sizing import Dims, resolve, uniform
 from t2a.generators.prompt import Request
 
 __all__ = ["lamp"]
@@ -24,7 +24,7 @@ def _is_floor_lamp(request: Request) -> bool:
     return request.has("tall")
 
 
-def lamp(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def lamp(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A lamp: a round base, a pole, and an open shade (round, or square if asked)."""
     floor = _is_floor_lamp(request)
     words = [w for w in request.adjectives if not (floor and w == "tall")]
@@ -42,6 +42,7 @@ def lamp(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
     h = dims.height
     r_bottom = dims.width / 2
     r_top = r_bottom * uniform(rng, 0.55, 0.8)
+    base_r = min(base_r, r_bottom)
     base_t = uniform(rng, 0.025, 0.04)
     b.frustum("base", base_r, base_r * uniform(rng, 0.8, 0.95), 0.0, base_t)
     shade_z0 = h - shade_h
@@ -58,13 +59,14 @@ def lamp(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
     r_at = r_bottom + (r_top - r_bottom) * frac - wall
     for x, y in circle_points(r_at, 3, np.pi / 2):
         b.rod("shade", (0.0, 0.0, hub_z), (x, y, hub_z), 0.004)
+    return dims
 
 
 def _square_shade(
     b: PartsBuilder, r_bottom: float, r_top: float, z0: float, z1: float, wall: float
 ) -> None:
-    """Four wall boards of a square shade (vertical, half-width the mean of the two radii)."""
-    half = (r_bottom + r_top) / 2
+    """Four wall boards of a square shade (vertical, as wide as the round one at its bottom)."""
+    half = r_bottom
     b.box("shade", (-half, -half, z0), (half, -half + wall, z1))
     b.box("shade", (-half, half - wall, z0), (half, half, z1))
     b.box("shade", (-half, -half, z0), (-half + wall, half, z1))

@@ -11,7 +11,7 @@ object's width, y along its depth (front is -y), origin under its centre.
 from __future__ import annotations
 
 import functools
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -185,8 +185,16 @@ class PartsBuilder:
         rot = _rotation_z_to(axis / length)
         self.add(part, vertices @ rot.T + a, faces)
 
-    def build(self, source: str = "parametric") -> Mesh:
-        """One `t2a.Mesh` of every piece, standing on z = 0, with per-face part names."""
+    def build(self, source: str = "parametric", fit: Mapping[str, float] | None = None) -> Mesh:
+        """One `t2a.Mesh` of every piece, standing on z = 0, with per-face part names.
+
+        Args:
+            source: recorded as the mesh's ``source``.
+            fit: overall extents in metres ("width" along x, "depth" y, "height" z)
+                the mesh must have exactly; it is scaled along those axes (about the
+                z axis and the ground) to them. Parts that stick out a little (a rim,
+                a lid, splayed legs) are so brought inside a stated size.
+        """
         if not self._pieces:
             raise ValueError("nothing was added to the builder")
         names = self.parts
@@ -198,6 +206,11 @@ class PartsBuilder:
             [np.full(len(f), lookup[name], dtype=np.int32) for name, _, f in self._pieces]
         )
         vertices[:, 2] -= vertices[:, 2].min()
+        for axis, name in enumerate(("width", "depth", "height")):
+            if fit is not None and name in fit:
+                extent = float(np.ptp(vertices[:, axis]))
+                if extent > 0:
+                    vertices[:, axis] *= fit[name] / extent
         return Mesh(
             vertices=vertices,
             faces=faces,

@@ -10,7 +10,7 @@ import numpy as np
 
 from t2a.generators.parametric.layout import circle_points, rectangle_points
 from t2a.generators.parametric.parts import PartsBuilder
-from t2a.generators.parametric.sizing import resolve, uniform
+from t2a.generators.parametric.sizing import Dims, resolve, uniform
 from t2a.generators.prompt import Request
 
 __all__ = ["bench", "chair", "stool"]
@@ -35,6 +35,12 @@ def _backrest(
     b.box("backrest", (-width / 2, back_y - thick, seat_top + gap), (width / 2, back_y, top))
 
 
+def _arm_rise(rng: np.random.Generator, height: float, back: bool) -> float:
+    """How far armrests rise above the seat; without a back they end at the top (``height``)."""
+    rise = uniform(rng, 0.20, 0.25)
+    return rise if back else min(rise, 0.4 * height)
+
+
 def _armrests(
     b: PartsBuilder,
     rng: np.random.Generator,
@@ -43,9 +49,10 @@ def _armrests(
     seat_top: float,
     post: float,
     rear_posts: bool,
+    height: float,
 ) -> None:
-    """An armrest board on each side, on a front post (and a rear one without a back)."""
-    height = seat_top + uniform(rng, 0.20, 0.25)
+    """An armrest board on each side (its top at ``height``), on a front post (and a rear one
+    without a back)."""
     board_w = uniform(rng, 0.05, 0.07)
     thick = 0.03
     for sign in (-1.0, 1.0):
@@ -79,7 +86,7 @@ def _h_stretchers(b: PartsBuilder, half_w: float, half_d: float, size: float, z:
     b.box("stretcher", (-half_w, -rail / 2, z - rail / 2), (half_w, rail / 2, z + rail / 2))
 
 
-def chair(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def chair(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A chair: seat on legs, with a backrest unless refused, armrests if asked."""
     arms = bool(request.feature("armrests", False))
     back = bool(request.feature("back", True))
@@ -89,13 +96,21 @@ def chair(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         rng,
         width=(0.56, 0.64) if arms else (0.42, 0.50),
         depth=(0.44, 0.52),
-        height=(0.84, 0.95) if back else (0.44, 0.48),
+        height=((1.0, 1.12) if back else (0.72, 0.8))
+        if request.variant == "bar"
+        else ((0.84, 0.95) if back else (0.44, 0.48)),
         round_=round_seat,
     )
     w, d, h = dims.width, dims.depth, dims.height
-    seat_top = h * uniform(rng, 0.48, 0.53) if back else h
+    bar = request.variant == "bar"
+    rise = _arm_rise(rng, h, back) if arms else 0.0
+    seat_top = h * uniform(rng, 0.48, 0.53) if back else h - rise
+    if bar and back:
+        seat_top = h * uniform(rng, 0.66, 0.7)
     if request.has("low") and back and "height" not in dims.stated:
         seat_top = min(seat_top, 0.38)
+    if arms and back:
+        rise = min(rise, h - seat_top)
     seat_t = uniform(rng, 0.03, 0.045)
     leg = uniform(rng, 0.035, 0.045)
     n_legs = request.counts.get("legs", 4)
@@ -109,13 +124,23 @@ def chair(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
     if back:
         _backrest(b, rng, w * (0.8 if round_seat else 1.0), d / 2, seat_top, h, leg)
     if arms:
-        _armrests(b, rng, w, d, seat_top, leg, rear_posts=not back)
+        _armrests(b, rng, w, d, seat_top, leg, not back, seat_top + rise)
     want = request.feature("stretchers")
-    if n_legs == 4 and not round_seat and (want or (want is None and rng.random() < 0.5)):
-        _h_stretchers(b, w / 2 - leg / 2, d / 2 - leg / 2, leg, uniform(rng, 0.12, 0.2))
+    if want is None:
+        want = bar or rng.random() < 0.5
+    if want and n_legs >= 3:
+        z = seat_top * (0.35 if bar else uniform(rng, 0.28, 0.42))
+        if n_legs == 4 and not round_seat:
+            _h_stretchers(b, w / 2 - leg / 2, d / 2 - leg / 2, leg, z)
+        else:  # a rail between each leg and the next around the seat
+            order = points[np.argsort(np.arctan2(points[:, 1], points[:, 0]))]
+            for k in range(len(order)):
+                p, q = order[k], order[(k + 1) % len(order)]
+                b.rod("stretcher", (p[0], p[1], z), (q[0], q[1], z), leg * 0.3)
+    return dims
 
 
-def stool(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def stool(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A stool: round (or square) seat on three or four splayed legs, rails between them."""
     variant = request.variant
     heights = {"bar": (0.70, 0.78), "step": (0.24, 0.32)}.get(variant or "", (0.44, 0.50))
@@ -153,7 +178,7 @@ def stool(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         lift = radius * run / float(np.hypot(run, under))
         b.rod("leg", (bx, by, lift), (tx, ty, under), radius)
     want = request.feature("stretchers")
-    rails = variant == "bar" or want or (want is None and h > 0.4 and rng.random() < 0.6)
+    rails = want if want is not None else variant == "bar" or (h > 0.4 and rng.random() < 0.6)
     if rails and n_legs >= 3:
         z = under * (uniform(rng, 0.3, 0.38) if variant != "bar" else uniform(rng, 0.28, 0.34))
         at = bottoms + (tops - bottoms) * (z / under)
@@ -162,9 +187,10 @@ def stool(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
             b.rod("stretcher", (p[0], p[1], z), (q[0], q[1], z), radius * 0.7)
     if back:
         _backrest(b, rng, w * 0.8, d / 2 if square else w * 0.4, seat_top, h, 0.03)
+    return dims
 
 
-def bench(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def bench(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A bench: long seat on legs or slab ends, with a backrest and armrests if asked."""
     back = bool(request.feature("back", False))
     arms = bool(request.feature("armrests", False))
@@ -177,11 +203,14 @@ def bench(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         primary="width" if not back else "height",
     )
     w, d, h = dims.width, dims.depth, dims.height
-    seat_top = h * uniform(rng, 0.5, 0.55) if back else h
+    rise = _arm_rise(rng, h, back) if arms else 0.0
+    seat_top = h * uniform(rng, 0.5, 0.55) if back else h - rise
+    rise = min(rise, h - seat_top)
     seat_t = uniform(rng, 0.035, 0.05)
     under = seat_top - seat_t
     b.box("seat", (-w / 2, -d / 2, under), (w / 2, d / 2, seat_top))
     n_legs = request.counts.get("legs")
+    want = request.feature("stretchers")
     slabs = n_legs is None and rng.random() < 0.4
     post = uniform(rng, 0.045, 0.06)
     inset = uniform(rng, 0.04, 0.12)
@@ -190,11 +219,11 @@ def bench(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         for x in (-w / 2 + inset, w / 2 - inset - t):
             b.box("leg", (x, -d / 2 + 0.03, 0.0), (x + t, d / 2 - 0.03, under))
         z = uniform(rng, 0.12, 0.2)
-        b.box("stretcher", (-w / 2 + inset, -0.03, z - 0.03), (w / 2 - inset, 0.03, z + 0.03))
+        if want is not False:  # the rail that holds the two slab ends together
+            b.box("stretcher", (-w / 2 + inset, -0.03, z - 0.03), (w / 2 - inset, 0.03, z + 0.03))
     else:
         points = rectangle_points(w / 2 - inset, d / 2 - post / 2 - 0.01, n_legs or 4)
         _square_legs(b, points, post, under)
-        want = request.feature("stretchers")
         if want or (want is None and rng.random() < 0.5):
             z = uniform(rng, 0.12, 0.2)
             for y in (-(d / 2 - post / 2 - 0.01), d / 2 - post / 2 - 0.01):
@@ -206,4 +235,5 @@ def bench(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
     if back:
         _backrest(b, rng, w, d / 2, seat_top, h, post)
     if arms:
-        _armrests(b, rng, w, d, seat_top, post, rear_posts=not back)
+        _armrests(b, rng, w, d, seat_top, post, not back, seat_top + rise)
+    return dims

@@ -3,7 +3,10 @@
 Each builder names a range (metres) for its width (x), depth (y) and height
 (z). `resolve` draws each from its range with the seeded generator, scales
 it by the prompt's size words (tall, low, wide, small, large...) and finally
-puts in every size the prompt states, which always wins.
+puts in every size the prompt states, which always wins: the object is built
+to it exactly. A stated size outside the category's `LIMITS` (a chair 5 cm
+tall, a table 10 m tall) is refused with a `t2a.PromptError`; sizes the
+prompt does not state are kept inside them.
 """
 
 from __future__ import annotations
@@ -12,11 +15,32 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from t2a.errors import PromptError
 from t2a.generators.prompt import Request
 
-__all__ = ["Dims", "resolve", "uniform"]
+__all__ = ["LIMITS", "Dims", "resolve", "uniform"]
 
 Range = tuple[float, float]
+
+#: Category -> (width, depth, height) ranges in metres the builders make. Below them the
+#: parts (legs 2-6 cm thick, boards 2-4 cm, a seat about 0.45 m up) no longer fit or
+#: stand; above them nothing of the kind is made (and the plan needs ever more cubes).
+LIMITS: dict[str, tuple[Range, Range, Range]] = {
+    "chair": ((0.3, 1.2), (0.3, 1.0), (0.3, 1.6)),
+    "stool": ((0.2, 0.8), (0.2, 0.8), (0.2, 1.1)),
+    "bench": ((0.5, 4.0), (0.25, 1.0), (0.25, 1.3)),
+    "table": ((0.3, 4.0), (0.3, 2.0), (0.3, 1.2)),
+    "coffee table": ((0.3, 2.5), (0.3, 1.5), (0.2, 0.8)),
+    "desk": ((0.6, 3.0), (0.4, 1.2), (0.5, 1.3)),
+    "lamp": ((0.15, 1.0), (0.15, 1.0), (0.25, 2.5)),
+    "shelf": ((0.3, 3.0), (0.15, 0.8), (0.3, 4.0)),
+    "trash can": ((0.15, 1.0), (0.15, 1.0), (0.15, 1.3)),
+    "bowl": ((0.1, 1.5), (0.1, 1.5), (0.05, 0.8)),
+    "vase": ((0.1, 1.2), (0.1, 1.2), (0.1, 2.0)),
+    "box": ((0.1, 2.0), (0.1, 2.0), (0.05, 1.5)),
+}
+
+_WORDS = {"width": "wide", "depth": "deep", "height": "tall"}
 
 # size word -> {dimension: factor}
 _WORD_SCALES: dict[str, dict[str, float]] = {
@@ -117,4 +141,29 @@ def resolve(
             stated.add(name)
             if round_ and name in ("width", "depth"):
                 dims["width"] = dims["depth"] = sizes[name]
+                stated |= {"width", "depth"}
+    _check_limits(request, dims, stated, round_)
     return Dims(dims["width"], dims["depth"], dims["height"], frozenset(stated))
+
+
+def _check_limits(request: Request, dims: dict[str, float], stated: set[str], round_: bool) -> None:
+    """Refuse stated sizes outside the category's `LIMITS`; bring unstated ones inside."""
+    limits = LIMITS.get(request.category)
+    if limits is None:
+        return
+    if round_:  # one diameter: the width's range holds for both
+        limits = (limits[0], limits[0], limits[2])
+    for name, (lo, hi) in zip(("width", "depth", "height"), limits):
+        value = dims[name]
+        if name not in stated:
+            dims[name] = min(max(value, lo), hi)
+            continue
+        if not lo - 1e-9 <= value <= hi + 1e-9:
+            what = request.category
+            raise PromptError(
+                f"{request.text!r} asks for a {what} {value:.3g} m {_WORDS[name]}; the "
+                f"parametric generator builds a {what} {lo:g} to {hi:g} m {_WORDS[name]}: "
+                f"{'smaller, its parts no longer fit' if value < lo else 'no real one is larger'}"
+                f". Ask for a size in that range; for a model at another scale, build it at "
+                f"full size and scale it with t2a.normalize(mesh, height=...)"
+            )

@@ -9,13 +9,16 @@ import numpy as np
 
 from t2a.errors import PromptError
 from t2a.generators.parametric.parts import PartsBuilder
-from t2a.generators.parametric.sizing import resolve, uniform
+from t2a.generators.parametric.sizing import Dims, resolve, uniform
 from t2a.generators.prompt import Request
 
 __all__ = ["box", "shelf", "trash_can"]
 
+ROUND_LID = 0.03  # m, thickness of a round lid (above the rim)
+SQUARE_LID = 0.025  # m, of a square lid board
 
-def shelf(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+
+def shelf(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A shelf unit: two sides and N shelf boards (tiers), with a back panel if wanted.
 
     The lowest board sits on a plinth, the highest is the top; a height stated
@@ -63,6 +66,7 @@ def shelf(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         b.box("shelf", (-w / 2 + side_t, -d / 2, z), (w / 2 - side_t, d / 2 - back_t, z + t))
     if has_back:
         b.box("back", (-w / 2 + side_t, d / 2 - back_t, plinth), (w / 2 - side_t, d / 2, h))
+    return dims
 
 
 def _round_vessel(
@@ -82,7 +86,7 @@ def _round_vessel(
     b.tube("wall", r0, r_wall_top, bottom_t, top_wall, wall)
     b.tube("rim", r1 + 0.006, r1 + 0.006, top_wall, h, wall + 0.012)
     if lid:
-        b.frustum("lid", r1 + 0.012, r1 * 0.85, h, h + 0.03)
+        b.frustum("lid", r1 + 0.012, r1 * 0.85, h, h + ROUND_LID)
 
 
 def square_vessel(
@@ -126,10 +130,12 @@ def square_vessel(
         b.box("rim", (-w / 2, -d / 2 + rim, top_wall), (-w / 2 + rim, d / 2 - rim, h))
         b.box("rim", (w / 2 - rim, -d / 2 + rim, top_wall), (w / 2, d / 2 - rim, h))
     if lid:
-        b.box("lid", (-w / 2 - 0.01, -d / 2 - 0.01, h), (w / 2 + 0.01, d / 2 + 0.01, h + 0.025))
+        b.box(
+            "lid", (-w / 2 - 0.01, -d / 2 - 0.01, h), (w / 2 + 0.01, d / 2 + 0.01, h + SQUARE_LID)
+        )
 
 
-def trash_can(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def trash_can(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A trash can: round (usually) or square, slightly tapered, open unless a lid is asked."""
     square = request.shape in ("square", "rectangular") or (
         request.shape is None and rng.random() < 0.2
@@ -142,14 +148,17 @@ def trash_can(request: Request, rng: np.random.Generator, b: PartsBuilder) -> No
     wall = uniform(rng, 0.008, 0.012)
     rim_h = uniform(rng, 0.02, 0.03)
     if square:
-        square_vessel(b, dims.width, dims.depth, dims.height, wall, 0.015, rim_h, lid)
-        return
+        h = dims.height - (SQUARE_LID if lid else 0.0)  # the lid sits on top, inside the height
+        square_vessel(b, dims.width, dims.depth, h, wall, 0.015, rim_h, lid)
+        return dims
     r1 = dims.width / 2
     r0 = r1 / uniform(rng, 1.0, 1.15)
-    _round_vessel(b, r0, r1, dims.height, wall, 0.015, rim_h, lid)
+    h = dims.height - (ROUND_LID if lid else 0.0)
+    _round_vessel(b, r0, r1, h, wall, 0.015, rim_h, lid)
+    return dims
 
 
-def box(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def box(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """An open box or crate (slatted walls), square if asked, lidded if asked."""
     crate = request.variant == "crate"
     round_ = request.shape == "round"
@@ -160,8 +169,11 @@ def box(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
     lid = bool(request.feature("lid", False))
     wall = uniform(rng, 0.015, 0.02)
     if round_:
-        _round_vessel(b, dims.width / 2, dims.width / 2, dims.height, wall, wall, 0.02, lid)
-        return
+        h = dims.height - (ROUND_LID if lid else 0.0)
+        _round_vessel(b, dims.width / 2, dims.width / 2, h, wall, wall, 0.02, lid)
+        return dims
     slats = int(rng.integers(2, 4)) if crate else 0
     rim_h = 0.0 if crate else uniform(rng, 0.0, 0.02)
-    square_vessel(b, dims.width, dims.depth, dims.height, wall, wall, rim_h, lid, slats)
+    h = dims.height - (SQUARE_LID if lid else 0.0)
+    square_vessel(b, dims.width, dims.depth, h, wall, wall, rim_h, lid, slats)
+    return dims

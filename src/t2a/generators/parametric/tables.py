@@ -23,6 +23,7 @@ _TABLE_SIZES: dict[str, tuple[Range, Range, Range, Range]] = {
     "side": ((0.45, 0.6), (0.45, 0.6), (0.5, 0.65), (0.45, 0.6)),
     "console": ((1.0, 1.3), (0.3, 0.4), (0.75, 0.82), (0.6, 0.8)),
     "coffee": ((1.0, 1.3), (0.55, 0.7), (0.40, 0.46), (0.8, 1.0)),
+    "bar": ((1.2, 1.5), (0.6, 0.75), (1.02, 1.1), (0.6, 0.8)),
 }
 
 
@@ -72,6 +73,9 @@ def _legs_and_apron(
         if lower_shelf:
             z = uniform(rng, 0.1, 0.18)
             b.cylinder("shelf", r + leg / 2, z, z + 0.02)
+        if request.feature("stretchers"):
+            z = uniform(rng, 0.12, 0.2) + (0.1 if lower_shelf else 0.0)
+            b.tube("stretcher", r + leg / 2, r + leg / 2, z - 0.015, z + 0.015, leg)
     else:
         hx, hy = w / 2 - inset - leg / 2, d / 2 - inset - leg / 2
         points = rectangle_points(hx, hy, n_legs)
@@ -83,8 +87,8 @@ def _legs_and_apron(
         if lower_shelf:
             z = uniform(rng, 0.1, 0.18)
             b.box("shelf", (-hx, -hy, z), (hx, hy, z + 0.02))
-        elif request.feature("stretchers"):
-            z = uniform(rng, 0.12, 0.2)
+        if request.feature("stretchers"):
+            z = uniform(rng, 0.12, 0.2) + (0.1 if lower_shelf else 0.0)
             for y in (-hy, hy):
                 b.box("stretcher", (-hx, y - 0.015, z - 0.015), (hx, y + 0.015, z + 0.015))
     for x, y in points:
@@ -92,22 +96,29 @@ def _legs_and_apron(
 
 
 def _pedestal(
-    b: PartsBuilder, rng: np.random.Generator, w: float, under: float, shelf: bool = False
+    b: PartsBuilder,
+    rng: np.random.Generator,
+    w: float,
+    d: float,
+    under: float,
+    shelf: bool = False,
 ) -> None:
-    """One central column ("leg") on a round foot ("base"), with a round shelf if asked."""
-    base_r = max(0.15, w / 2 * uniform(rng, 0.55, 0.7))
+    """One central column ("leg") on a round foot ("base") no wider than the top (``w`` x
+    ``d``), with a round shelf if asked."""
+    half = min(w, d) / 2
+    base_r = min(half, max(0.15, half * uniform(rng, 0.55, 0.7)))
     base_t = uniform(rng, 0.03, 0.05)
     b.frustum("base", base_r, base_r * 0.85, 0.0, base_t)
     col = uniform(rng, 0.045, 0.07)
     b.cylinder("leg", col, base_t, under)
-    b.cylinder("apron", min(w / 2 * 0.5, col * 2.5), under - 0.03, under)
+    b.cylinder("apron", min(half * 0.5, col * 2.5), under - 0.03, under)
     if shelf:
         z = max(base_t + 0.05, under * uniform(rng, 0.3, 0.4))
-        b.cylinder("shelf", max(base_r, w / 2 * 0.7), z, z + 0.02)
+        b.cylinder("shelf", min(half, max(base_r, half * 0.7)), z, z + 0.02)
 
 
-def _table(request: Request, rng: np.random.Generator, b: PartsBuilder, variant: str) -> None:
-    default_square = variant in ("side", "coffee") and request.variant != "console"
+def _table(request: Request, rng: np.random.Generator, b: PartsBuilder, variant: str) -> Dims:
+    default_square = variant in ("side", "coffee", "bar") and request.variant != "console"
     shape = _plan_shape(request, rng, default_square)
     dims = _dims(request, rng, variant, shape)
     w, d, h = dims.width, dims.depth, dims.height
@@ -123,25 +134,27 @@ def _table(request: Request, rng: np.random.Generator, b: PartsBuilder, variant:
     n_legs = request.counts.get("legs")
     want_pedestal = request.feature("pedestal")
     pedestal = n_legs == 1 or bool(want_pedestal)
-    if want_pedestal is None and n_legs is None and shape == "round" and not lower_shelf:
+    free = want_pedestal is None and n_legs is None and not request.feature("stretchers")
+    if free and shape == "round" and not lower_shelf:
         pedestal = rng.random() < 0.5
     if pedestal:
-        _pedestal(b, rng, w, under, lower_shelf)
+        _pedestal(b, rng, w, d, under, lower_shelf)
     else:
         _legs_and_apron(b, rng, request, shape, w, d, under, lower_shelf)
+    return dims
 
 
-def table(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
-    """A table: dining (default), side or console; rectangular, square or round."""
-    _table(request, rng, b, request.variant or "dining")
+def table(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+    """A table: dining (default), side, console or bar height; rectangular, square or round."""
+    return _table(request, rng, b, request.variant or "dining")
 
 
-def coffee_table(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def coffee_table(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A low coffee table, round or square (rectangular if asked), perhaps with a lower shelf."""
-    _table(request, rng, b, "coffee")
+    return _table(request, rng, b, "coffee")
 
 
-def desk(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def desk(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A desk: a top on legs with an apron, or on panel ends with a modesty panel at the back."""
     dims = resolve(request, rng, (1.2, 1.5), (0.6, 0.75), (0.73, 0.76))
     w, d, h = dims.width, dims.depth, dims.height
@@ -149,9 +162,9 @@ def desk(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
     b.box("tabletop", (-w / 2, -d / 2, h - t), (w / 2, d / 2, h))
     under = h - t
     panels = "legs" not in request.counts and rng.random() < 0.5
-    if not panels:
+    if not panels or request.feature("stretchers"):
         _legs_and_apron(b, rng, request, "rectangular", w, d, under, False)
-        return
+        return dims
     side_t = uniform(rng, 0.025, 0.04)
     inset = uniform(rng, 0.0, 0.05)
     for x in (-w / 2 + inset, w / 2 - inset - side_t):
@@ -163,3 +176,4 @@ def desk(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         (-w / 2 + inset + side_t, y - 0.018, under - back_h),
         (w / 2 - inset - side_t, y, under),
     )
+    return dims

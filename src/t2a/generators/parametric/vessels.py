@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from t2a.generators.parametric.parts import PartsBuilder
-from t2a.generators.parametric.sizing import resolve, uniform
+from t2a.generators.parametric.sizing import Dims, resolve, uniform
 from t2a.generators.parametric.storage import square_vessel
 from t2a.generators.prompt import Request
 
@@ -32,7 +32,7 @@ def _finish(b: PartsBuilder, radii: np.ndarray, heights: np.ndarray, wall: float
     b.tube("rim", r_top + 0.006, r_top + 0.006, z_top, z_top + 0.015, wall + 0.012)
 
 
-def bowl(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def bowl(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A bowl with rounded sides on a flat bottom; "wide" is broader, "deep" taller."""
     dims = resolve(
         request, rng, (0.44, 0.54), (0.44, 0.54), (0.17, 0.22), round_=True,
@@ -48,9 +48,10 @@ def bowl(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
     radii = r_foot + (r_top - r_foot) * s**power
     _shell(b, radii, heights, wall)
     _finish(b, radii, heights, wall)
+    return dims
 
 
-def vase(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
+def vase(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A vase (belly, neck and lip) or, for a planter, a straight tapered pot (or a box)."""
     planter = request.variant == "planter"
     wall = uniform(rng, 0.008, 0.012)
@@ -63,7 +64,7 @@ def vase(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         )  # fmt: skip
         rim_h = uniform(rng, 0.015, 0.025)
         square_vessel(b, dims.width, dims.depth, dims.height, wall, bottom_t, rim_h, False)
-        return
+        return dims
     if planter:
         dims = resolve(request, rng, (0.40, 0.50), (0.40, 0.50), (0.35, 0.45), round_=True)
         r_top = dims.width / 2
@@ -87,3 +88,4 @@ def vase(request: Request, rng: np.random.Generator, b: PartsBuilder) -> None:
         heights = bottom_t + s * (dims.height - 0.015 - bottom_t)
     _shell(b, radii, heights, wall)
     _finish(b, radii, heights, wall)
+    return dims
