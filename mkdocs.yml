@@ -16,6 +16,7 @@ nav:
   - Rendering: render.md
   - VLM tasks and providers: vlm.md
   - Assigners and feedback: assigners.md
+  - Assembly plan: assembly.md
   - Pipeline and command line: pipeline.md
   - Evaluation: evaluation.md
   - Robot and executors: robot.md

@@ -75,9 +75,14 @@ def direction_index(vector: np.ndarray) -> int:
 
 
 def _frozen(values: Any) -> np.ndarray:
+    if isinstance(values, np.ndarray) and values.dtype == np.float64 and not values.flags.writeable:
+        return values
     arr = np.array(values, dtype=np.float64)
     arr.setflags(write=False)
     return arr
+
+
+_FIELDS = frozenset(Component.model_fields)
 
 
 def make_component(
@@ -91,18 +96,27 @@ def make_component(
     """Build a `Component` from values already known to be valid (no re-validation).
 
     Planning makes tens of thousands of components; their values come from
-    this package's own arithmetic, so they skip pydantic's per-field checks.
+    this package's own arithmetic, so they skip pydantic's per-field checks
+    (the instance is filled the way ``model_construct`` fills it, without its
+    per-call overhead). Read-only float arrays are kept as given (views).
     """
-    fields: dict[str, Any] = {"kind": kind, "t": 0 if kind == "structural" else 1}
-    fields["s"] = fields["t"]
-    return Component.model_construct(
-        **fields,
-        pose=_frozen(pose),
-        approach=_frozen(approach),
-        voxel=voxel,
-        face=None if face is None else DIRECTIONS[face],
-        label=label,
-    )
+    t = 0 if kind == "structural" else 1
+    obj = Component.__new__(Component)
+    values = {
+        "kind": kind,
+        "t": t,
+        "s": t,
+        "pose": _frozen(pose),
+        "approach": _frozen(approach),
+        "voxel": voxel,
+        "face": None if face is None else DIRECTIONS[face],
+        "label": label,
+    }
+    object.__setattr__(obj, "__dict__", values)
+    object.__setattr__(obj, "__pydantic_fields_set__", set(_FIELDS))
+    object.__setattr__(obj, "__pydantic_extra__", None)
+    object.__setattr__(obj, "__pydantic_private__", None)
+    return obj
 
 
 def component_boxes(plan: AssemblyPlan) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

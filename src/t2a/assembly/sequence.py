@@ -445,39 +445,48 @@ def _assemble(
         must_precede,
         _panels_after_cubes(ctx, cubes, world),
     )
-    centres = grid.origin + pitch * cubes.cells + np.array([0.0, 0.0, ctx.z_shift])
+    shift = np.array([0.0, 0.0, ctx.z_shift])
+    order = np.array(seq, dtype=np.int64).reshape(-1, 2)
+    is_panel = order[:, 0] == 1
+    idx = order[:, 1]
+    n = len(order)
+    # every pose and approach at once; components hold read-only row views
+    voxels = cubes.cells[np.where(is_panel, 0, idx)].copy()
+    dirs = np.full(n, UP)
+    if is_panel.any():
+        voxels[is_panel] = ctx.panel_cells[idx[is_panel]]
+        dirs[is_panel] = ctx.panel_dirs[idx[is_panel]]
+    poses = np.zeros((n, 6))
+    poses[:, :3] = grid.origin + pitch * voxels + shift
+    poses[is_panel, :3] += NORMALS[dirs[is_panel]] * (pitch + t) / 2
+    poses[is_panel, 3:] = PANEL_ROTVECS[dirs[is_panel]]
+    approach_of_dir = np.stack([panel_approach(d) for d in range(6)])
+    cube_backs = cubes.backs[np.where(is_panel, 0, idx)]
+    approaches = np.where(
+        is_panel[:, None],
+        approach_of_dir[dirs],
+        np.where((cube_backs == UP)[:, None], CUBE_APPROACH, -NORMALS[cube_backs]),
+    )
+    poses.setflags(write=False)
+    approaches.setflags(write=False)
+    labels_of: list[int | None] = [None] * n
+    if is_panel.any():
+        for i, label in zip(np.flatnonzero(is_panel).tolist(), ctx.panel_labels[idx[is_panel]]):
+            labels_of[i] = int(label)
     components: list[Component] = []
-    down = CUBE_APPROACH
-    for kind, i in seq:
-        if kind == 0:
-            pose = np.concatenate([centres[i], np.zeros(3)])
-            back = int(cubes.backs[i])
-            approach = down if back == UP else -NORMALS[back]
-            vox = cubes.cells[i]
-            components.append(
-                make_component(
-                    "structural", pose, approach, (int(vox[0]), int(vox[1]), int(vox[2]))
-                )
+    for i, (panel, vox, d, label) in enumerate(
+        zip(is_panel.tolist(), voxels.tolist(), dirs.tolist(), labels_of)
+    ):
+        components.append(
+            make_component(
+                "panel" if panel else "structural",
+                poses[i],
+                approaches[i],
+                (vox[0], vox[1], vox[2]),
+                face=d if panel else None,
+                label=label if panel else None,
             )
-        else:
-            vox = ctx.panel_cells[i]
-            d = int(ctx.panel_dirs[i])
-            centre = (
-                grid.origin
-                + pitch * vox
-                + np.array([0.0, 0.0, ctx.z_shift])
-                + NORMALS[d] * (pitch + t) / 2
-            )
-            components.append(
-                make_component(
-                    "panel",
-                    np.concatenate([centre, PANEL_ROTVECS[d]]),
-                    panel_approach(d),
-                    (int(vox[0]), int(vox[1]), int(vox[2])),
-                    face=d,
-                    label=int(ctx.panel_labels[i]),
-                )
-            )
+        )
     return AssemblyPlan.model_construct(
         components=tuple(components),
         library=lib,

@@ -358,7 +358,12 @@ def _essential(
 
 
 def _solve(
-    prob: _Problem, step: int, *, reduced: bool = False, method: str = "highs-ipm"
+    prob: _Problem,
+    step: int,
+    *,
+    reduced: bool = False,
+    method: str = "highs-ipm",
+    time_limit: float | None = None,
 ) -> _Solution:
     """The LP of the structure built up to ``step`` (inclusive)."""
     keep = prob.conn_step <= step
@@ -384,10 +389,17 @@ def _solve(
         b_eq=prob.b_eq[body_rows],
         bounds=bounds,
         method=method,
+        options={} if time_limit is None else {"time_limit": float(time_limit)},
     )
     if res.status == 2:
         return _Solution(False, math.inf, None, conns)
     critical = None
+    if res.status == 1:
+        raise PlanError(
+            f"the stability program of {step + 1} components did not finish within "
+            f"{time_limit} s; raise time_limit, check fewer states (sequence='none') "
+            f"or plan on a coarser grid"
+        )
     if res.status != 0:
         raise PlanError(
             f"the stability program did not solve ({res.message}); "
@@ -495,6 +507,7 @@ def check_stability(
     gravity: float = GRAVITY,
     exact_limit: int = 1500,
     method: Literal["highs-ipm", "highs-ds", "highs"] = "highs-ipm",
+    time_limit: float | None = None,
 ) -> StabilityReport:
     """Check that a plan's structure stands, and that it stands while it is built.
 
@@ -512,6 +525,7 @@ def check_stability(
             point method (default; several times faster than the dual simplex
             on these highly indeterminate programs), the dual simplex, or
             HiGHS's own choice.
+        time_limit: seconds allowed per program (None: no limit).
 
     Returns:
         The report: stable or not, the margin (gravity factor withstood), the
@@ -519,7 +533,8 @@ def check_stability(
         build states and the first unstable step.
 
     Raises:
-        PlanError: a plan with no cube, or a panel without its cube.
+        PlanError: a plan with no cube, a panel without its cube, or a program
+            that did not finish within ``time_limit``.
     """
     if method not in ("highs-ipm", "highs-ds", "highs"):
         raise PlanError(f"method must be 'highs-ipm', 'highs-ds' or 'highs', got {method!r}")
@@ -539,11 +554,11 @@ def check_stability(
 
     def state(step: int, want_exact: bool = False) -> tuple[_Solution, bool, float, bool]:
         small = step + 1 <= exact_limit
-        sol = _solve(prob, step, reduced=True, method=method)
+        sol = _solve(prob, step, reduced=True, method=method, time_limit=time_limit)
         ok = sol.feasible and sol.utilization <= 1 + 1e-9
         exact = bool(prob.essential[prob.conn_step <= step].all())
         if not exact and small and (want_exact or not ok):
-            sol = _solve(prob, step, method=method)
+            sol = _solve(prob, step, method=method, time_limit=time_limit)
             ok = sol.feasible and sol.utilization <= 1 + 1e-9
             exact = True
         margin = 0.0 if not sol.feasible else _margin(sol.utilization)
