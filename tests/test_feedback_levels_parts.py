@@ -46,6 +46,19 @@ def test_a_bare_level_word_names_a_level_of_the_boards(text, keep):
     assert set(b.labels) == set(levels[keep])
 
 
+def test_a_removal_counts_among_the_levels_that_carry_panels():
+    grid, faces, a = _design("shelf", "a bookcase")
+    levels = _levels(faces, a.labels)
+    low = t2a.feedback(a, "keep only the three lowest boards", faces, grid=grid)
+    assert set(low.labels) == set(levels[:3])
+    fewer = t2a.feedback(low, "on second thought, lose the highest one", faces, grid=grid)
+    assert set(fewer.labels) == set(levels[:2])
+    assert "panelled level" in fewer.notes[1]
+    # A removal after a set counts among all the levels again.
+    every = t2a.feedback(low, "panel all the boards except the highest one", faces, grid=grid)
+    assert set(every.labels) == set(levels[:-1])
+
+
 def test_a_bare_level_word_is_the_whole_part_on_objects_without_levels():
     grid, faces, a = _design("lamp", "a lamp")
     b = t2a.feedback(a, "I'd rather not have the top one", faces, grid=grid)
@@ -68,6 +81,11 @@ def test_not_the_top_one_on_a_real_bookcase(shared_meshes):
     assert len(levels) >= 3
     b = t2a.feedback(a, "we can do without the highest one", faces, grid=grid)
     assert set(b.labels) == set(a.labels) - levels[max(levels)]
+    two = t2a.feedback(a, "only the two lowest tiers", faces, grid=grid)
+    heights = sorted(levels)
+    assert set(two.labels) == levels[heights[0]] | levels[heights[1]]
+    one = t2a.feedback(two, "we can do without the highest one", faces, grid=grid)
+    assert set(one.labels) == levels[heights[0]]
     # The bookcase is open at the back and the front: there is no back to find.
     with pytest.raises(t2a.AssignmentError, match="open at the back"):
         t2a.feedback(a, "the rear could use panels too", faces, grid=grid)
@@ -151,6 +169,33 @@ def test_the_back_of_a_shelf_can_be_added_and_removed():
     assert "back" in b.parts
     c = t2a.feedback(b, "actually leave the back bare", faces, grid=grid)
     assert set(c.labels) == set(a.labels)
+
+
+def _turned(boxes):
+    """The shelf turned a quarter about z (its back now faces +x)."""
+    return [(n, (y0, y1, x0, x1, z0, z1)) for n, (x0, x1, y0, y1, z0, z1) in boxes]
+
+
+def _flipped(boxes):
+    """The shelf mirrored front to back (its back now faces -y)."""
+    return [(n, (x0, x1, 6 - y1, 6 - y0, z0, z1)) for n, (x0, x1, y0, y1, z0, z1) in boxes]
+
+
+@pytest.mark.parametrize(("change", "facing"), [(_turned, "+x"), (_flipped, "-y")])
+def test_the_back_is_found_whichever_way_the_shelf_faces(change, facing):
+    grid, faces, a = _design("shelf", "a bookcase", change(OBJECTS["shelf"]()))
+    b = t2a.feedback(a, "put a panel on its back too", faces, grid=grid)
+    added = set(b.labels) - set(a.labels)
+    outer = max(added, key=lambda label: faces.region(label).area)
+    assert faces.region(outer).direction == facing
+    assert all("back" in faces.region(label).parts for label in added)
+
+
+def test_a_closed_all_round_object_has_no_back_to_tell():
+    grid, faces = build(OBJECTS["trash can"]())
+    a = t2a.assign("storage", faces, grid=grid, object="shelf")
+    with pytest.raises(t2a.AssignmentError, match="closed on every side"):
+        t2a.feedback(a, "panel the back as well", faces, grid=grid, object="shelf")
 
 
 # --- containers ------------------------------------------------------------------------

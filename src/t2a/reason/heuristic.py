@@ -144,7 +144,7 @@ class HeuristicAssigner(Assigner):
             ) from None
         every = {int(x) for x in d.label[d.labeled]}
 
-        def resolve(target: Target) -> tuple[set[int], str]:
+        def resolve(target: Target, standing: set[int] | None) -> tuple[set[int], str]:
             if target.kind == "labels":
                 bad = sorted(set(target.labels) - every)
                 if bad:
@@ -177,9 +177,15 @@ class HeuristicAssigner(Assigner):
             select = _level_of(target, part.name, part.stacked)
             if select is not None:
                 levels = tiers(d, got.regions)
-                picked = select.pick(levels)
                 n = len(levels)
                 counted = f"{n} level{'s' * (n != 1)}"
+                if standing is not None:
+                    # A removal counts among the levels that carry panels now.
+                    carrying = [g for g in levels if any(int(d.label[i]) in standing for i in g)]
+                    if carrying and len(carrying) < n:
+                        levels, n = carrying, len(carrying)
+                        counted = f"{n} panelled level{'s' * (n != 1)}"
+                picked = select.pick(levels)
                 if not picked:
                     raise AssignmentError(
                         f"the {part.name} of this {obj.name} has {counted}; there is no {select}"

@@ -268,41 +268,43 @@ def _sides(loc: Locator) -> Located:
 
 def _back_panel(loc: Locator) -> Located:
     d = loc.d
-    if d.size[0] == d.size[1]:
-        return Located((), "the object is as deep as it is wide: no side of it is its back")
-    depth_axis = int(np.argmin(d.size[:2]))
     sheet = (
         d.vertical
         & d.labeled
-        & (d.direction // 2 == depth_axis)
         & (d.outward >= 0.5)
         & (d.exposed >= 0.5)
         & (d.width >= 2)
         & (d.fill >= 0.8)
         & (d.z_max - d.z_min >= 0.5 * d.height)
     )
-    if not sheet.any():
-        return Located(
-            (),
-            "no closed face covers half the height on either broad side: the object is open "
-            "at the back",
+    # A back is a closed sheet on one side of the object whose opposite side is open
+    # (the front); sides closed on both ends of an axis are the sides.
+    closed = np.array([d.area[sheet & (d.direction == k)].sum() for k in range(4)])
+    backs = [k for k in range(4) if closed[k] > 0 and closed[k ^ 1] < 0.5 * closed[k]]
+    if not backs:
+        why = (
+            "it is closed on every side, so no open front tells the back from the front"
+            if (closed > 0).all()
+            else "no closed face covering half the height stands opposite an open side: "
+            "the object is open at the back"
         )
-    # The back is the broad side closed by the larger sheet; the other side is the open front.
-    sides = np.unique(d.direction[sheet])
-    closed = max(sides, key=lambda k: float(d.area[sheet & (d.direction == k)].sum()))
-    outer = np.flatnonzero(sheet & (d.direction == closed))
-    plane = float(np.average(d.centroid[outer, depth_axis], weights=d.area[outer]))
-    # Its inner faces: facing the other way, a board's thickness or so in front of it.
+        return Located((), why)
+    back = max(backs, key=lambda k: closed[k])
+    axis = back // 2
+    outer = np.flatnonzero(sheet & (d.direction == back))
+    plane = float(np.average(d.centroid[outer, axis], weights=d.area[outer]))
+    # Its inner faces: facing the other way, a board's thickness in front of it.
+    reach = min(2.5 * d.pitch, 0.5 * float(d.size[axis]))
     inner = (
         d.vertical
         & d.labeled
-        & (d.direction == (closed ^ 1))
-        & (np.abs(d.centroid[:, depth_axis] - plane) <= 2.5 * d.pitch)
+        & (d.direction == (back ^ 1))
+        & (np.abs(d.centroid[:, axis] - plane) <= reach)
     )
     return _found(
         d,
-        np.flatnonzero((sheet & (d.direction == closed)) | inner),
-        "the closed sheet covering the broad side opposite the open front, "
+        np.concatenate([outer, np.flatnonzero(inner)]),
+        "the closed sheet covering the side opposite the open front, "
         f"{d.area[outer].sum():.2f} m², and its faces inside the tiers",
     )
 

@@ -303,6 +303,8 @@ def _clauses(text: str) -> list[tuple[str, str]]:
     t = t.replace("'", "")
     t = re.sub(r"\bas well\b", " aswell ", t)
     t = re.sub(r"\bnothing but\b", " only ", t)
+    # Idioms whose ordinals count nothing.
+    t = re.sub(r"\b(?:on|at) second thoughts?\b|\bfirst of all\b|\bfirst off\b", " ", t)
     t = re.sub(r"\bdo not\b|\bdon t\b", " dont ", t)
     t = re.sub(r"\bnone of\b|\bno more\b", " no ", t)
     for pattern, repl in _SPLITS:
@@ -653,6 +655,7 @@ def _content(word: str) -> bool:
         or word in _ADDS
         or word in _ONLY
         or word in _NUMBERS
+        or word in _ORDINALS
         or word in _LOW
         or word in _HIGH
         or word.isdigit()
@@ -670,7 +673,11 @@ def suggestions(parts: tuple[str, ...] = ("seat", "backrest")) -> str:
     )
 
 
-Resolver = Callable[[Target], tuple[set[int], str]]
+#: Finds a target's labels and says how: ``resolve(target, standing)``. ``standing``
+#: is, for a removal that acts on the design as it stands (no *set* or *add* before
+#: it in the request), the labels that carry panels now, so that "not the top one"
+#: can mean the top one of the panelled levels; None otherwise.
+Resolver = Callable[[Target, "set[int] | None"], tuple[set[int], str]]
 
 
 def apply_request(
@@ -686,7 +693,7 @@ def apply_request(
         current: the labels of the assignment being revised.
         every: every label of the labeled faces.
         resolve: finds a part or label target's labels and says how, or raises
-            `t2a.AssignmentError`.
+            `t2a.AssignmentError` (see `Resolver`).
 
     Returns:
         the new labels, and one note per target on how it was read.
@@ -694,12 +701,14 @@ def apply_request(
     notes: list[str] = []
     resolved: list[tuple[Edit, set[int]]] = []
     positives: set[int] = set()
+    standing = True
     for edit in request.edits:
         labels: set[int] = set()
+        standing = standing and edit.op == "remove"
         for t in edit.targets:
             if t.kind in ("all", "rest"):
                 continue
-            got, how = resolve(t)
+            got, how = resolve(t, set(current) if standing else None)
             labels |= got
             notes.append(f"{edit.op} {t.text!r}: {how}")
         if edit.op != "remove":
