@@ -252,3 +252,10 @@ def test_a_prompt_that_is_not_text_is_a_prompt_error_naming_the_type(bad):
 def test_a_mesh_path_that_is_not_a_path_is_a_mesh_error_naming_the_type(bad):
     with pytest.raises(t2a.MeshError, match=f"path.*{type(bad).__name__}"):
         t2a.load_mesh(bad)
+
+
+def test_a_foot_before_a_name_is_no_size_and_a_foot_bar_is_a_footrest():
+    assert read_request("a low foot stool, padded").sizes == {}
+    assert read_request("a lamp just a foot tall").sizes == {"height": pytest.approx(0.3048)}
+    r = read_request("an oak kitchen chair with a foot bar")
+    assert r.variant is None and r.features == {"stretchers": True}

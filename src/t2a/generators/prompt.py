@@ -423,6 +423,7 @@ def _tokens(text: str) -> list[str]:
     """Lower-case word stems, numbers (as decimal strings) and ``,`` for punctuation."""
     t = text.lower().replace("é", "e").replace("è", "e")
     t = re.sub(r"\bw/o\b", " without ", t)
+    t = re.sub(r"\bfoot[\s-]*(?:bar|rail)s?\b", " footrest ", t)
     t = re.sub(r"(?<![\d.])(\d+(?:\.\d+)?)e([+-]?\d+)(?![\d.])", _expand_exponent(text), t)
     t = re.sub(r"(?<![\d.,])(\d+),(\d+)(?![\d,])" + _UNIT_AHEAD, _decimal_comma(text), t)
     negative = re.search(r"(?<![\w.])[-−–]\d+(?:[.,]\d+)?" + _UNIT_AHEAD, t)
@@ -789,7 +790,8 @@ def _read_chain(words: list[str], i: int) -> tuple[list[tuple[float, str | None]
         if _is_number(w):
             value, j = float(w), j + 1
         elif w in ("a", "an", "one") and j + 1 < len(words) and words[j + 1] in _UNITS:
-            if words[j + 1] == "in":
+            # "a metre long", "a foot tall"; but "a foot stool" is no size
+            if words[j + 1] == "in" or _dimension_after(words, j + 2)[0] is None:
                 break
             value, j = 1.0, j + 1
         else:
