@@ -130,7 +130,7 @@ def test_a_size_inside_the_limits_is_built_exactly(category, axis, frac, extra, 
 @pytest.mark.parametrize(
     ("prompt", "says"),
     [
-        ("a doll-sized armchair 6 cm tall", r"0\.06 m tall.*0\.3 to 1\.6 m tall"),
+        ("a doll-sized armchair 6 cm tall", r"0\.06 m tall.*0\.4 to 1\.6 m tall"),
         ("a stool twelve cm tall", r"0\.12 m tall.*0\.2 to 1\.1"),
         ("a standing desk 3.5 m high", r"3\.5 m tall.*0\.5 to 1\.3"),
         ("a fruit bowl 2.5 m across", r"2\.5 m wide.*0\.1 to 1\.5"),
@@ -150,8 +150,8 @@ def _part_z(mesh: t2a.Mesh, part: str) -> np.ndarray:
 
 
 def test_a_small_chair_at_the_lower_limit_keeps_its_seat_above_the_floor():
-    mesh = build_mesh("a child's chair 32 cm tall")
-    assert np.ptp(np.asarray(mesh.vertices)[:, 2]) == pytest.approx(0.32)
+    mesh = build_mesh("a child's chair 42 cm tall")
+    assert np.ptp(np.asarray(mesh.vertices)[:, 2]) == pytest.approx(0.42)
     assert _part_z(mesh, "seat").min() > 0.05
 
 

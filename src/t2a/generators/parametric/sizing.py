@@ -26,7 +26,7 @@ Range = tuple[float, float]
 #: parts (legs 2-6 cm thick, boards 2-4 cm, a seat about 0.45 m up) no longer fit or
 #: stand; above them nothing of the kind is made (and the plan needs ever more cubes).
 LIMITS: dict[str, tuple[Range, Range, Range]] = {
-    "chair": ((0.3, 1.2), (0.3, 1.0), (0.3, 1.6)),
+    "chair": ((0.3, 1.2), (0.3, 1.0), (0.4, 1.6)),
     "stool": ((0.2, 0.8), (0.2, 0.8), (0.2, 1.1)),
     "bench": ((0.5, 4.0), (0.25, 1.0), (0.25, 1.3)),
     "table": ((0.3, 4.0), (0.3, 2.0), (0.3, 1.2)),
