@@ -198,6 +198,35 @@ def test_a_closed_all_round_object_has_no_back_to_tell():
         t2a.feedback(a, "panel the back as well", faces, grid=grid, object="shelf")
 
 
+# --- a table's apron ------------------------------------------------------------------
+
+
+def _generated(prompt, cubes=10):
+    generate = getattr(t2a, "generate", None)
+    if generate is None:
+        pytest.skip("t2a.generate unavailable")
+    mesh = t2a.normalize(generate(prompt))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", t2a.T2AWarning)
+        grid = t2a.voxelize(mesh, float(np.ptp(mesh.vertices, axis=0).max()) / cubes)
+        faces = t2a.label_faces(grid)
+    return grid, faces, t2a.assign(prompt, faces, grid=grid)
+
+
+def test_the_apron_under_a_desk_top_can_be_named():
+    grid, faces, a = _generated("a desk")
+    b = t2a.feedback(a, "could the skirt under the top get panels as well", faces, grid=grid)
+    added = set(b.labels) - set(a.labels)
+    assert added and all(faces.region(label).parts == ("apron",) for label in added)
+    assert b.parts == ("top", "apron")
+
+
+def test_an_apron_merged_with_the_legs_is_reported_not_guessed():
+    grid, faces, a = _generated("a dining table")
+    with pytest.raises(t2a.AssignmentError, match="merged with the legs"):
+        t2a.feedback(a, "panel the apron too", faces, grid=grid)
+
+
 # --- containers ------------------------------------------------------------------------
 
 

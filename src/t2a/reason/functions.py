@@ -123,6 +123,7 @@ PART_WORDS: dict[str, tuple[str, ...]] = {
         "surface",
         "tablet",
     ),
+    "apron": ("apron", "skirt", "apron rail", "table rail", "frieze", "rail under the top"),
     "shade": ("shade", "lampshade", "lamp shade", "hood", "diffuser", "light shade"),
     "pole": ("pole", "stem", "rod", "post", "shaft", "neck", "column", "upright"),
     "base": ("base", "foot", "pedestal", "stand", "plinth", "footing"),
@@ -171,6 +172,12 @@ _ARMREST = _p(
 )
 _LEGS_PART = _p("leg", "legs", False, _LEGS, "base")
 _TOP = _p("top", "top", True, "the top is the working surface that things are put on")
+_APRON = _p(
+    "apron",
+    "apron",
+    False,
+    "the apron is the rail under the top that stiffens the legs; nothing is put on it",
+)
 
 #: The objects the heuristic knows, each with its parts.
 OBJECTS: tuple[ObjectFunction, ...] = (
@@ -216,13 +223,13 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         "coffee table",
         ("coffee table", "cocktail table", "tea table", "low table"),
         "a low table in front of a sofa",
-        (_TOP, _p("leg", "legs", False, _LEGS, "base", "pole")),
+        (_TOP, _p("leg", "legs", False, _LEGS, "base", "pole"), _APRON),
     ),
     ObjectFunction(
         "desk",
         ("desk", "writing desk", "workstation", "work table", "workbench", "secretary"),
         "a table to work at",
-        (_TOP, _p("leg", "legs", False, _LEGS, "base", "side")),
+        (_TOP, _p("leg", "legs", False, _LEGS, "base", "side"), _APRON),
     ),
     ObjectFunction(
         "table",
@@ -239,7 +246,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             "console table",
         ),
         "a raised flat surface to put things on",
-        (_TOP, _p("leg", "legs", False, _LEGS, "base", "pole")),
+        (_TOP, _p("leg", "legs", False, _LEGS, "base", "pole"), _APRON),
     ),
     ObjectFunction(
         "lamp",

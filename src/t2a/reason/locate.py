@@ -238,6 +238,34 @@ def _legs(loc: Locator) -> Located:
     )
 
 
+def _apron(loc: Locator) -> Located:
+    d = loc.d
+    top = loc.find("top")
+    if not top:
+        return Located((), "there is no top to find an apron under")
+    s = float(d.z_mid[np.array(top.regions)].min())
+    tall = d.z_max - d.z_min
+    length = d.area / np.maximum(tall, d.pitch)
+    pool = (
+        d.vertical
+        & d.labeled
+        & (d.z_max <= s - 0.5 * d.pitch)  # under the top, not the top's own edge
+        & (d.z_min >= s - max(4 * d.pitch, 0.3 * d.height))
+        & (length >= 3 * d.pitch)
+    )
+    if not pool.any():
+        return Located(
+            (),
+            f"no face runs along under the top at {s:.2f} m on its own: at this pitch the "
+            "apron's faces are merged with the legs' (or it has none)",
+        )
+    return _found(
+        d,
+        np.flatnonzero(pool),
+        f"the long vertical faces in a band just under the top at {s:.2f} m",
+    )
+
+
 def _boards(loc: Locator) -> Located:
     d = loc.d
     pool = loc.broad_up()
@@ -463,6 +491,7 @@ FINDERS: dict[str, Callable[[Locator], Located]] = {
     "backrest": _backrest,
     "armrest": _armrest,
     "legs": _legs,
+    "apron": _apron,
     "boards": _boards,
     "sides": _sides,
     "outer_walls": _outer_walls,
