@@ -12,9 +12,12 @@ import warnings
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import t2a
 from assign_objects import OBJECTS, build, labels_of, parts_of
+from t2a.reason.requests import Selection, parse_request
 
 
 def _design(name, prompt, boxes=None):
@@ -89,6 +92,14 @@ def test_not_the_top_one_on_a_real_bookcase(shared_meshes):
     # The bookcase is open at the back and the front: there is no back to find.
     with pytest.raises(t2a.AssignmentError, match="open at the back"):
         t2a.feedback(a, "the rear could use panels too", faces, grid=grid)
+
+
+def test_a_level_on_an_object_without_levels_says_so():
+    grid, faces, a = _design("chair", "a chair")
+    with pytest.raises(t2a.AssignmentError, match=r"names a level, but a chair has no levels"):
+        t2a.feedback(a, "get rid of the highest one", faces, grid=grid)
+    with pytest.raises(t2a.AssignmentError, match="must be a string"):
+        parse_request(3.5)
 
 
 # --- requests that continue the design -----------------------------------------------
@@ -287,3 +298,57 @@ def test_a_prompt_or_request_that_is_not_text_says_it_must_be_a_string():
         t2a.feedback(a, 42, faces, grid=grid)
     with pytest.raises(t2a.AssignmentError, match=r"must be a string.*got NoneType"):
         t2a.feedback(a, None, faces, grid=grid)
+
+
+# --- properties of level selections --------------------------------------------------
+
+_COUNT_WORDS = {2: "two", 3: "three", 4: "four", 5: "five", 7: "seven", 10: "ten", 12: "twelve"}
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    n=st.integers(0, 12),
+    count=st.integers(1, 15),
+    end=st.sampled_from(["bottom", "top"]),
+)
+def test_a_count_picks_that_many_levels_from_its_end_or_all_there_are(n, count, end):
+    levels = [(i,) for i in range(n)]
+    picked = Selection(end, count).pick(levels)
+    assert len(picked) == min(count, n)
+    assert picked == (levels[:count] if end == "bottom" else levels[::-1][:count])
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    count=st.sampled_from(sorted(_COUNT_WORDS)),
+    digits=st.booleans(),
+    end=st.sampled_from([("lowest", "bottom"), ("bottom", "bottom"), ("upper", "top")]),
+    noun=st.sampled_from(["tiers", "shelves", "boards", "levels", "layers"]),
+    form=st.sampled_from(["only the {end} {n} {noun}", "just the {n} {end} {noun} please"]),
+)
+def test_counted_levels_read_as_that_count(count, digits, end, noun, form):
+    n = str(count) if digits else _COUNT_WORDS[count]
+    request = parse_request(form.format(end=end[0], n=n, noun=noun))
+    (edit,) = request.edits
+    (target,) = edit.targets
+    assert edit.op == "set" and target.part == "shelf"
+    assert target.select == Selection(end[1], count)
+
+
+@settings(max_examples=50, deadline=None)
+@given(
+    count=st.sampled_from(sorted(_COUNT_WORDS)),
+    noun=st.sampled_from(["tiers", "shelves", "boards", "levels"]),
+    top=st.booleans(),
+)
+def test_the_first_n_levels_count_from_the_bottom_unless_told(count, noun, top):
+    text = f"the first {_COUNT_WORDS[count]} {noun} " + ("from the top" if top else "only")
+    (target,) = parse_request(text).edits[0].targets
+    assert target.select == Selection("top" if top else "bottom", count)
+
+
+@pytest.mark.parametrize("zero", ["0", "zero"])
+@pytest.mark.parametrize("form", ["only the bottom {z} tiers", "the top {z} one", "the first {z}"])
+def test_zero_levels_never_parse(zero, form):
+    with pytest.raises(t2a.AssignmentError):
+        parse_request(form.format(z=zero))

@@ -155,6 +155,11 @@ class HeuristicAssigner(Assigner):
                 return set(target.labels), f"labels {', '.join(map(str, target.labels))}"
             assert target.part is not None
             part = obj.part(target.part)
+            if part is None and target.part in ("top", "bottom"):
+                raise AssignmentError(
+                    f"{target.text!r} names a level, but a {obj.name} has no levels and no "
+                    f"{target.part}: its parts are {', '.join(names)}. " + suggestions(names)
+                )
             if part is None:
                 raise AssignmentError(
                     f"a {obj.name} has no {target.text!r} that I can find; its parts are "

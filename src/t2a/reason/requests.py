@@ -537,11 +537,17 @@ def parse_request(text: str) -> Request:
         the `Request`, with at least one edit.
 
     Raises:
-        AssignmentError: the request is empty, names something after "on",
+        AssignmentError: the request is not a string or is empty, asks for zero
+            levels, names something after "on",
             "from", "to"... that is no part or label it knows, says what to do
             but not where, uses left/right/front, or has nothing it can read.
             The message suggests phrasings that work.
     """
+    if not isinstance(text, str):
+        raise AssignmentError(
+            "the feedback request must be a string saying what to change; "
+            f"got {type(text).__name__}"
+        )
     if not text or not text.strip():
         raise AssignmentError(
             "the feedback request is empty; say what to change, for example "
