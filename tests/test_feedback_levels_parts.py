@@ -277,6 +277,28 @@ def test_unreachable_inner_walls_are_explained():
         t2a.feedback(a, "could the inside walls get panels", faces, grid=grid)
 
 
+def _narrowing_bin():
+    """Thin walls 0.5 m apart on top of thick ones 0.2 m apart (unreachable inside)."""
+    boxes = [("bottom", (0, 12, 0, 12, 0, 1))]
+    for lo, hi, t in ((1, 6, 4), (6, 12, 1)):
+        boxes += [
+            ("wall", (0, 12, 0, t, lo, hi)),
+            ("wall", (0, 12, 12 - t, 12, lo, hi)),
+            ("wall", (0, t, t, 12 - t, lo, hi)),
+            ("wall", (12 - t, 12, t, 12 - t, lo, hi)),
+        ]
+    return boxes
+
+
+def test_partly_reachable_inner_walls_say_what_stays_bare():
+    grid, faces, a = _design("trash can", "a waste bin", _narrowing_bin())
+    b = t2a.feedback(a, "the inside walls want panels too", faces, grid=grid)
+    added = set(b.labels) - set(a.labels)
+    assert added and all(_inward(faces, added))
+    assert all(faces.region(label).centroid[2] > 0.3 for label in added)
+    assert "cannot be reached by the robot" in b.notes[1]
+
+
 def test_a_planter_panels_its_bottom_and_a_trash_can_does_not():
     _g, faces, planter = _design("trash can", "a planter for tomatoes")
     assert planter.parts == ("wall", "bottom")

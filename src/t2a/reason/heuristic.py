@@ -179,6 +179,12 @@ class HeuristicAssigner(Assigner):
                 )
             chosen = got.regions
             how = got.reason
+            if got.unreachable:
+                k = len(got.unreachable)
+                how += (
+                    f"; {k} more region{'s' * (k > 1)} of the {part.name} cannot be reached by "
+                    "the robot (no label) and stay bare"
+                )
             select = _level_of(target, part.name, part.stacked)
             if select is not None:
                 levels = tiers(d, got.regions)
