@@ -89,18 +89,8 @@ def bench_planning(targets) -> None:
             )
 
 
-def bench_stability(targets) -> None:
-    print("\nstability: finished structure, HiGHS interior point vs dual simplex")
-    grid, faces, assignment = design("make me a chair", 1_000)
-    plan = t2a.plan_assembly(grid, faces, assignment)
-    r_ipm, t_ipm = timed(t2a.check_stability, plan, sequence="none", method="highs-ipm")
-    r_ds, t_ds = timed(t2a.check_stability, plan, sequence="none", method="highs-ds")
-    print(
-        f"chair {len(plan.components)} components: ipm {t_ipm:.1f} s, ds {t_ds:.1f} s, "
-        f"ds/ipm {t_ds / t_ipm:.1f}; margin {r_ipm.margin:.3f} vs {r_ds.margin:.3f} "
-        f"(exact: {r_ipm.exact})",
-        flush=True,
-    )
+def bench_stability(targets, limit: float = 300.0) -> None:
+    print("\nstability: hollow towers (walls on columns), finished structure and per layer")
     print(f"{'tower':8s} {'comps':>7s} {'final s':>8s} {'layers s':>9s} {'states':>7s} "
           f"{'margin':>8s} {'exact':>6s}")  # fmt: skip
     for target in targets:
@@ -117,6 +107,26 @@ def bench_stability(targets) -> None:
             f"{report.margin:8.2f} {report.exact!s:>6s}",
             flush=True,
         )
+    print("\nstability: the 1k chair (every side face of its seat and backrest stays)")
+    grid, faces, assignment = design("make me a chair", 1_000)
+    plan = t2a.plan_assembly(grid, faces, assignment)
+    times = {}
+    for method in ("highs-ipm", "highs-ds"):
+        try:
+            report, times[method] = timed(
+                t2a.check_stability,
+                plan,
+                sequence="none",
+                exact_limit=0,
+                method=method,
+                time_limit=limit,
+            )
+            margin = f"{report.margin:.3f}"
+        except t2a.PlanError:
+            times[method], margin = float("inf"), f"> {limit:.0f} s"
+        print(f"chair {len(plan.components)} components, {method}: "
+              f"{times[method]:.1f} s, margin {margin}", flush=True)  # fmt: skip
+    print(f"dual simplex / interior point: {times['highs-ds'] / times['highs-ipm']:.1f}")
 
 
 def main() -> None:

@@ -505,7 +505,7 @@ def check_stability(
     *,
     sequence: Literal["layers", "steps", "none"] = "layers",
     gravity: float = GRAVITY,
-    exact_limit: int = 1500,
+    exact_limit: int = 600,
     method: Literal["highs-ipm", "highs-ds", "highs"] = "highs-ipm",
     time_limit: float | None = None,
 ) -> StabilityReport:
