@@ -46,7 +46,9 @@ class Cell(T2AModel):
     Poses are ``(x, y, z, rx, ry, rz)``: metres and a rotation vector. ``s0_pose``
     is where a structural cube is picked (its centre); ``s1_pose`` is the centre
     of the top panel of a full ``s1_count`` stack, which drops by one panel
-    thickness per pick.
+    thickness per pick: the default 100 panels of 5 mm stand 0.5 m tall on a
+    stand whose top is 2 cm above the plate, so the last panel is still
+    picked above the plate.
     """
 
     robot: str = Field(default="ur20", description="robot model name")
@@ -64,8 +66,8 @@ class Cell(T2AModel):
         description="cube pick pose (S0 feeder)",
     )
     s1_pose: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(
-        default=np.array([-0.75, -0.55, 0.10, 0.0, 0.0, 0.0]),
-        description="top panel of a full S1 stack",
+        default=np.array([-0.75, -0.55, 0.52, 0.0, 0.0, 0.0]),
+        description="top panel of a full S1 stack; the stack (s1_count panels) stands below it",
     )
     s1_count: int = Field(default=100, ge=1, description="panels in a full stack")
     safe_height: float = Field(default=0.15, gt=0, description="h_safe, metres")
