@@ -223,7 +223,11 @@ class Design:
         if opts.check_robot:
             with self._stage("check", progress):
                 self.feasibility = t2a.check_plan(self.plan, opts.cell)
-        self._checked[labels] = (self.plan, self.stability, self.feasibility)
+        self.remember_checks()
+
+    def remember_checks(self) -> None:
+        """Keep the current plan and its checks for the current labels (undo reuses them)."""
+        self._checked[self.assignment.labels] = (self.plan, self.stability, self.feasibility)
 
     # --- the conversation ----------------------------------------------------------------
     @property

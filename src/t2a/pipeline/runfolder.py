@@ -206,4 +206,5 @@ def load_design(cls: type[Design], folder: Path) -> Design:
         ) from None
     if (folder / "vlm_log.jsonl").exists():
         shutil.copyfile(folder / "vlm_log.jsonl", design.vlm_log)
+    design.remember_checks()
     return design
