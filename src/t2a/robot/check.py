@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
@@ -23,7 +24,15 @@ import pinocchio as pin
 from t2a.errors import FeasibilityError
 from t2a.models import AssemblyPlan, Cell, Component, ComponentLibrary
 from t2a.robot.collision import CollisionScene, holding_transform
-from t2a.robot.gripper import grasp_offset, held_size, yaw_indices
+from t2a.robot.gripper import (
+    MAX_GRASP_SHIFT,
+    MAX_GRASP_TILT,
+    grasp_candidates,
+    grasp_offset,
+    held_size,
+    turn_in_plane,
+    yaw_indices,
+)
 from t2a.robot.kinematics import URArm, matrix_to_pose, pose_to_matrix
 from t2a.robot.motion import MotionLimits, joint_duration, line_duration, motion_limits
 from t2a.robot.report import STEPS, ComponentCheck, FeasibilityReport, Segment, Step, StepCheck
@@ -37,6 +46,37 @@ class _Fail(Exception):
     def __init__(self, step: Step, reason: str, tcp: np.ndarray, *, reachable: bool = True) -> None:
         super().__init__(reason)
         self.step, self.reason, self.reachable, self.tcp = step, reason, reachable, tcp
+
+
+def _inside_corners(
+    components: tuple[Component, ...], lib: ComponentLibrary, margin: float
+) -> dict[int, tuple[int, ...]]:
+    """Panel -> earlier panels its target box overlaps by at most one thickness.
+
+    Two panels on the faces of an inside corner (a seat panel and the backrest
+    panel above it) overlap by one panel thickness in the finished object as the
+    plan gives it (`t2a.assembly.corridor`); the held panel is excused from
+    colliding with those, nothing else is.
+    """
+    idx = [k for k, c in enumerate(components) if c.kind == "panel"]
+    if len(idx) < 2:
+        return {}
+    lo, hi = [], []
+    for k in idx:
+        c = components[k]
+        rot = pose_to_matrix(c.pose)[:3, :3]
+        half = 0.5 * np.abs(rot) @ held_size("panel", lib)
+        lo.append(c.pose[:3] - half)
+        hi.append(c.pose[:3] + half)
+    lo_a, hi_a = np.array(lo), np.array(hi)
+    depth = np.minimum(hi_a[:, None], hi_a[None]) - np.maximum(lo_a[:, None], lo_a[None])
+    lap = depth.min(axis=2)  # (n, n): overlap along the thinnest axis, m
+    corner = (lap > 2 * margin) & (lap <= lib.panel_thickness + 1e-9)
+    out: dict[int, tuple[int, ...]] = {}
+    for a, b in zip(*np.nonzero(np.triu(corner, 1))):
+        later, earlier = max(idx[a], idx[b]), min(idx[a], idx[b])
+        out[later] = (*out.get(later, ()), earlier)
+    return out
 
 
 class _Checker:
@@ -69,6 +109,7 @@ class _Checker:
             half = 0.5 * np.abs(rot[2]) @ held_size(c.kind, self.lib)
             tops.append(max(tops[-1], float(c.pose[2] + half)))
         self.tops = tops
+        self.corners = _inside_corners(plan.components, self.lib, margin)
         self.lever = np.array(
             [p.reach + tool, p.reach + tool, abs(p.a3) + wrist, wrist, p.d6 + tool, tool]
         )
@@ -280,7 +321,106 @@ class _Checker:
     def component(
         self, i: int, comp: Component, q_prev: np.ndarray, picked: int
     ) -> tuple[ComponentCheck, np.ndarray]:
+        """Check one component: the centred grasp first, then off-centre ones for panels.
+
+        When a panel's centred grasp fails at a place step, the grasp point moves
+        off the centre of its outer face (`t2a.robot.gripper.grasp_shifts`, up
+        first on a vertical face) for each place yaw; a candidate whose place
+        poses are unreachable or collide standing still is skipped before its
+        motion is checked. The first candidate whose six steps all pass is kept.
+        """
+        self.scene.excuse(self.corners.get(i, ()))
+        result, q = self._attempt(i, comp, q_prev, picked, None, None)
+        if result.ok or comp.kind != "panel" or max(self.max_shift, self.max_tilt) <= 0:
+            return result, q
+        bad = result.failure()
+        if bad is None or bad.step not in ("pre_place", "place", "retreat"):
+            return result, q
+        rot = pose_to_matrix(comp.pose)[:3, :3]
+        to_robot = self.base[:3, 3] - np.asarray(comp.pose[:3], float)
+        to_robot[2] = 0.0
+        norm = float(np.linalg.norm(to_robot))
+        away = to_robot / norm if norm > 1e-9 else None
+        tried = 0
+        for shift, tilt in grasp_candidates(self.lib, rot, self.max_shift, self.max_tilt, away):
+            for k in yaw_indices(comp.kind, self.lib):
+                if tried >= self.max_grasp_tries:
+                    return result, q
+                if not self._place_possible(i, comp, picked, shift, tilt, k):
+                    continue
+                tried += 1
+                alt, q_alt = self._attempt(i, comp, q_prev, picked, (shift, tilt), k)
+                if alt.ok:
+                    return alt, q_alt
+        return result, q
+
+    #: fraction of the panel side the grasp may move off centre (0 turns the search off)
+    max_shift = MAX_GRASP_SHIFT
+    #: largest tilt of the tool off a vertical panel's normal (rad; 0 keeps it square)
+    max_tilt = MAX_GRASP_TILT
+    #: off-centre candidates whose motion is checked at most, per component
+    max_grasp_tries = 12
+
+    def _place_possible(
+        self,
+        i: int,
+        comp: Component,
+        picked: int,
+        shift: np.ndarray,
+        tilt: np.ndarray,
+        k: int,
+    ) -> bool:
+        """Whether the place and pre-place poses of a grasp have IK solutions free of collisions."""
+        target = pose_to_matrix(comp.pose)
+        g = grasp_offset(comp.kind, self.lib, k, shift, tilt)
+        back = np.eye(4)
+        back[:3, 3] = -comp.approach * self.cell.safe_height
+        hold = ("panel", holding_transform(comp.kind, self.lib, k, shift, tilt))
+        self.scene.set_state(
+            placed=i, holding=hold, source_parts=(True, False), stack_picked=picked + 1
+        )
+        home = np.asarray(self.cell.home_q, float)
+        for t in (self.tcp_base(back @ target @ g), self.tcp_base(target @ g)):
+            sols = [q for q in self.arm.ik_all(t @ self.tcp_inv)]
+            sols = [self.arm._into_limits(q, home) for q in sols]
+            if not any(q is not None and not self.scene.collisions(q) for q in sols):
+                return False
+        return True
+
+    def _attempt(
+        self,
+        i: int,
+        comp: Component,
+        q_prev: np.ndarray,
+        picked: int,
+        grasp: tuple[np.ndarray, np.ndarray] | None,
+        yaw_place: int | None,
+    ) -> tuple[ComponentCheck, np.ndarray]:
+        """Pick and place with one grasp: centred (``grasp`` None, any yaw) or another.
+
+        ``grasp`` is ``(shift (m), tilt (rad))`` in the component frame at the
+        target, at place yaw ``yaw_place``; the pick grips the same point of the
+        part the same way.
+        """
         lib, cell = self.lib, self.cell
+        zero = np.zeros(2)
+        place_shift, place_tilt = (zero, zero) if grasp is None else grasp
+
+        def pick_grasp(k: int) -> np.ndarray:
+            if yaw_place is None:
+                return grasp_offset(comp.kind, lib, k)
+            turn = yaw_place - k
+            return grasp_offset(
+                comp.kind,
+                lib,
+                k,
+                turn_in_plane(place_shift, turn),
+                turn_in_plane(place_tilt, turn),
+            )
+
+        def place_grasp(k: int) -> np.ndarray:
+            return grasp_offset(comp.kind, lib, k, place_shift, place_tilt)
+
         if (comp.kind == "structural") != (comp.s == 0):
             raise FeasibilityError(
                 f"component {i} is a {comp.kind} picked from source S{comp.s}; cubes come "
@@ -306,11 +446,12 @@ class _Checker:
         back = np.eye(4)
         back[:3, 3] = -comp.approach * cell.safe_height
         yaws = yaw_indices(comp.kind, lib)
+        place_yaws = yaws if yaw_place is None else (yaw_place,)
         steps: list[StepCheck] = []
         segments: list[Segment] = []
 
         # pick: the yaw with the least joint motion that passes
-        pick_tries = self._tries(comp.kind, yaws, source, up, q_prev)
+        pick_tries = self._tries(pick_grasp, yaws, source, up, q_prev)
         first_fail: _Fail | None = None
         chosen = None
         for _cost, k, t_above, t_pick, q_above in pick_tries:
@@ -322,7 +463,7 @@ class _Checker:
             try:
                 hold = (
                     "structural" if comp.s == 0 else "panel",
-                    holding_transform(comp.kind, lib, k),
+                    np.linalg.inv(pick_grasp(k)),
                 )
                 self.scene.set_state(placed=i, holding=None, source_parts=True, stack_picked=picked)
                 t_prev = self.arm.fk(q_prev) @ self.tcp
@@ -358,7 +499,7 @@ class _Checker:
         ]
 
         # place
-        place_tries = self._tries(comp.kind, yaws, target, back, q_above)
+        place_tries = self._tries(place_grasp, place_yaws, target, back, q_above)
         first_fail = None
         placed = None
         src_parts = (comp.s != 0, comp.s != 1)
@@ -396,7 +537,9 @@ class _Checker:
                 label=comp.label,
                 pose=comp.pose,
                 steps=tuple(steps),
-                grasp_yaw=(k_pick, 0),
+                grasp_yaw=(k_pick, 0 if yaw_place is None else yaw_place),
+                grasp_shift=(float(place_shift[0]), float(place_shift[1])),
+                grasp_tilt=(float(place_tilt[0]), float(place_tilt[1])),
             ), q_prev
         k_place, t_pre, t_place, q_pre, approach, length2, speed2, over = placed
         segments += [
@@ -418,6 +561,8 @@ class _Checker:
             steps=tuple(steps),
             segments=tuple(segments),
             grasp_yaw=(k_pick, k_place),
+            grasp_shift=(float(place_shift[0]), float(place_shift[1])),
+            grasp_tilt=(float(place_tilt[0]), float(place_tilt[1])),
             cycle_time=cycle,
         ), q_pre
 
@@ -428,7 +573,7 @@ class _Checker:
 
     def _tries(
         self,
-        kind: str,
+        grasp: Callable[[int], np.ndarray],
         yaws: tuple[int, ...],
         frame: np.ndarray,
         offset: np.ndarray,
@@ -442,7 +587,7 @@ class _Checker:
         """
         seeded = []
         for k in yaws:
-            g = grasp_offset(kind, self.lib, k)
+            g = grasp(k)
             t_end = self.tcp_base(frame @ g)
             t_at = self.tcp_base(offset @ frame @ g)
             q = self.ik_tcp(t_at, q_ref)
@@ -555,6 +700,8 @@ def check_plan(
     resolution: float = 0.01,
     gripper_time: float = 0.5,
     search_placement: bool = False,
+    max_grasp_shift: float = MAX_GRASP_SHIFT,
+    max_grasp_tilt: float = MAX_GRASP_TILT,
 ) -> FeasibilityReport:
     """Check every step of every component of ``plan`` in ``cell``.
 
@@ -570,6 +717,13 @@ def check_plan(
         gripper_time: seconds per gripper close or open, added to the cycle times.
         search_placement: first move the structure on the plate (x, y, yaw) to where
             the most components are reachable (`t2a.robot.placement.search_placement`).
+        max_grasp_shift: how far a panel's grasp may move off the centre of its outer
+            face when the centred grasp fails at place, as a fraction of the panel side
+            per in-plane axis (what its gripping openings allow; 0 keeps every grasp
+            centred). The shift chosen is in `ComponentCheck.grasp_shift`.
+        max_grasp_tilt: how far (rad) the tool may tilt off a vertical panel's normal,
+            coming down onto it, in the same search (0 keeps it square); the tilt
+            chosen is in `ComponentCheck.grasp_tilt`.
 
     Returns:
         A `FeasibilityReport`: per component and step reachable, collision-free and
@@ -593,6 +747,8 @@ def check_plan(
         offset = (found.x, found.y, found.yaw)
     checker = _Checker(plan, cell, arm, limits, margin, resolution)
     checker.gripper_time = gripper_time
+    checker.max_shift = max_grasp_shift
+    checker.max_tilt = max_grasp_tilt
     home = np.asarray(cell.home_q, float)
     if not arm.within_limits(home):
         raise FeasibilityError(

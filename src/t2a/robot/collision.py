@@ -12,7 +12,9 @@ Geometry is checked with coal through Pinocchio (`pinocchio.computeCollision`)
 on the candidate pairs a vectorized bounding-sphere test leaves. Boxes of
 components are shrunk by ``margin`` on every side, so parts that touch flush
 (a cube on the plate, two cubes side by side) do not count as colliding,
-while anything that overlaps by more than ``2 * margin`` does.
+while anything that overlaps by more than ``2 * margin`` does. The one
+exception is `CollisionScene.excuse`: panels the plan itself puts into each
+other at an inside corner.
 """
 
 from __future__ import annotations
@@ -145,6 +147,7 @@ class CollisionScene:
             req.enable_contact = True
             req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
         self._names = [g.name for g in gm.geometryObjects]
+        self._excused: set[tuple[int, int]] = set()
         self._joint_of = np.array(joint_of)
         self._local_spheres = {i: _spheres(gm.geometryObjects[i]) for i in range(gm.ngeoms)}
         self._active = np.zeros(gm.ngeoms, dtype=bool)
@@ -247,6 +250,17 @@ class CollisionScene:
         if stack_picked >= self.cell.s1_count:
             self._active[top_id] = False
         self._refresh()
+
+    def excuse(self, components: Sequence[int]) -> None:
+        """Let the held part overlap these placed components (indices in build order).
+
+        For panels meeting at an inside corner: the plan puts them one panel
+        thickness into each other in the finished object (`t2a.assembly.corridor`),
+        so the held panel's contact with them is the plan's, not the motion's.
+        The arm and the gripper still collide with them. Replaces the previous set.
+        """
+        held = list(self._held.values())
+        self._excused = {(h, int(self._components[c])) for h in held for c in components}
 
     def _refresh(self) -> None:
         """Rebuild the arrays the bounds use after the active set or placements changed."""
@@ -410,6 +424,8 @@ class CollisionScene:
         pin.updateGeometryPlacements(model, data, gm, gd, q)
         found: list[Contact] = []
         for a, b in candidates:
+            if (a, b) in self._excused:
+                continue
             idx = int(self._pair_index[a, b])
             if idx >= 0 and pin.computeCollision(gm, gd, idx):
                 found.append(Contact(self._names[a], self._names[b]))
@@ -428,6 +444,17 @@ class CollisionScene:
         return base @ tool @ self.tool_tcp @ holding[1]
 
 
-def holding_transform(kind: str, library: ComponentLibrary, yaw_index: int) -> np.ndarray:
-    """The part in the TCP frame when grasped with quarter turn ``yaw_index`` (4x4)."""
-    return np.linalg.inv(grasp_offset(kind, library, yaw_index))
+def holding_transform(
+    kind: str,
+    library: ComponentLibrary,
+    yaw_index: int,
+    shift: tuple[float, float] | np.ndarray = (0.0, 0.0),
+    tilt: tuple[float, float] | np.ndarray = (0.0, 0.0),
+) -> np.ndarray:
+    """The part in the TCP frame when grasped with quarter turn ``yaw_index`` (4x4).
+
+    ``shift`` is the grasp point's offset from the gripped face's centre (component
+    frame x, y, m) and ``tilt`` the tool's tilt (in-plane rotation vector, rad); see
+    `t2a.robot.gripper.grasp_offset`.
+    """
+    return np.linalg.inv(grasp_offset(kind, library, yaw_index, shift, tilt))

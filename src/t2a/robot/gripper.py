@@ -37,10 +37,16 @@ from t2a.models import ComponentLibrary, Gripper
 from t2a.robot.kinematics import pose_to_matrix
 
 __all__ = [
+    "MAX_GRASP_SHIFT",
+    "MAX_GRASP_TILT",
     "GripperShape",
+    "grasp_candidates",
     "grasp_offset",
+    "grasp_shifts",
     "gripper_shape",
     "held_size",
+    "pick_shift",
+    "turn_in_plane",
     "yaw_indices",
 ]
 
@@ -109,13 +115,120 @@ def yaw_indices(kind: str, library: ComponentLibrary) -> tuple[int, ...]:
     return (0, 1, 2, 3)
 
 
-def grasp_offset(kind: str, library: ComponentLibrary, yaw_index: int = 0) -> np.ndarray:
+#: How far the grasp may move off the centre of a panel's outer face, as a fraction
+#: of the panel side along each in-plane axis: the panel's gripping openings run
+#: from the centre to 0.3 of a side either way (a parameter: set it for your panels).
+MAX_GRASP_SHIFT = 0.3
+
+#: How far (rad) the gripper may tilt off a vertical panel's normal, the tool
+#: coming down onto the panel: the fingers' play in the gripping openings.
+MAX_GRASP_TILT = math.radians(30)
+
+
+def grasp_offset(
+    kind: str,
+    library: ComponentLibrary,
+    yaw_index: int = 0,
+    shift: tuple[float, float] | np.ndarray = (0.0, 0.0),
+    tilt: tuple[float, float] | np.ndarray = (0.0, 0.0),
+) -> np.ndarray:
     """The TCP pose (4x4) in the component frame for a grasp turned ``yaw_index`` quarters.
 
-    The TCP sits at the centre of the top face (cube) or outer face (panel), its
-    z axis pointing into the component.
+    The TCP sits on the top face (cube) or outer face (panel), ``shift`` (x, y in
+    the component frame, m) from its centre, its z axis pointing into the
+    component, tilted by the in-plane rotation vector ``tilt`` (x, y in the
+    component frame, rad) about the grasp point. Cubes are gripped centred and
+    straight (leave ``shift`` and ``tilt`` zero).
     """
     half = 0.5 * (library.cube_edge if kind == "structural" else library.panel_thickness)
-    flip = pose_to_matrix([0.0, 0.0, half, math.pi, 0.0, 0.0])
+    at = pose_to_matrix([float(shift[0]), float(shift[1]), half, float(tilt[0]), float(tilt[1]), 0])
+    flip = pose_to_matrix([0.0, 0.0, 0.0, math.pi, 0.0, 0.0])
     yaw = pose_to_matrix([0.0, 0.0, 0.0, 0.0, 0.0, yaw_index * math.pi / 2])
-    return flip @ yaw
+    return at @ flip @ yaw
+
+
+def turn_in_plane(vector: tuple[float, float] | np.ndarray, quarters: int) -> np.ndarray:
+    """An in-plane (x, y) vector turned by ``quarters`` quarter turns about z."""
+    a = quarters * math.pi / 2
+    c, s = math.cos(a), math.sin(a)
+    x, y = float(vector[0]), float(vector[1])
+    return np.array([c * x - s * y, s * x + c * y])
+
+
+def pick_shift(
+    shift_place: tuple[float, float] | np.ndarray, yaw_pick: int, yaw_place: int
+) -> np.ndarray:
+    """The grasp shift at the pick (source frame) that holds the part as ``shift_place`` does.
+
+    A grasp turned ``yaw_pick`` at the source and ``yaw_place`` at the target holds
+    the part turned by ``(yaw_place - yaw_pick)`` quarters about its normal (a
+    symmetry); the point gripped must turn with it, so the shift in the source
+    frame is ``shift_place`` turned by that many quarters.
+    """
+    return turn_in_plane(shift_place, yaw_place - yaw_pick)
+
+
+def grasp_shifts(
+    library: ComponentLibrary,
+    rotation: np.ndarray,
+    max_fraction: float = MAX_GRASP_SHIFT,
+    away: np.ndarray | None = None,
+) -> list[np.ndarray]:
+    """Off-centre grasp candidates for a panel, best first: shifts (x, y) in its frame (m).
+
+    Eight in-plane directions (the panel axes and diagonals) at ``max_fraction``
+    and half of it of the panel side. They are ordered by how far they move the
+    grasp up in the build frame (away from a surface below a vertical panel),
+    then along ``away`` (a build-frame direction to free space, e.g. towards the
+    robot), then the larger shift first.
+
+    Args:
+        library: the component library (panel size).
+        rotation: the panel's target rotation (3x3) in the build frame.
+        max_fraction: the largest shift per in-plane axis as a fraction of the
+            panel side (see `MAX_GRASP_SHIFT`).
+        away: optional unit build-frame vector breaking ties between directions.
+    """
+    if max_fraction <= 0:
+        return []
+    w, h = library.panel_size
+    out = []
+    for dx, dy in ((1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)):
+        for frac in (max_fraction, max_fraction / 2):
+            shift = np.array([dx * frac * w, dy * frac * h])
+            world = rotation[:, :2] @ shift
+            n = float(np.linalg.norm(world))
+            up = round(world[2] / n, 6)
+            side = 0.0 if away is None else round(float(world @ away) / n, 6)
+            out.append((-up, -side, -n, shift))
+    out.sort(key=lambda t: t[:3])
+    return [t[3] for t in out]
+
+
+def grasp_candidates(
+    library: ComponentLibrary,
+    rotation: np.ndarray,
+    max_shift: float = MAX_GRASP_SHIFT,
+    max_tilt: float = MAX_GRASP_TILT,
+    away: np.ndarray | None = None,
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Off-centre and tilted grasps for a panel, best first: ``(shift (m), tilt (rad))``.
+
+    First the shifts of `grasp_shifts` with the tool square to the panel; then,
+    for a panel whose plane is not horizontal, tilts of a third, two thirds and
+    all of ``max_tilt`` that bring the tool down onto the panel from above (the
+    wrist higher, away from a surface below), centred and with the best shift.
+    Both are in-plane vectors in the panel frame (`grasp_offset`).
+    """
+    shifts = grasp_shifts(library, rotation, max_shift, away)
+    zero = np.zeros(2)
+    out = [(s, zero) for s in shifts]
+    up = rotation.T @ np.array([0.0, 0.0, 1.0])  # build z in the panel frame
+    n = float(np.hypot(up[0], up[1]))
+    if max_tilt > 0 and n > 1e-6:
+        axis = np.array([-up[1], up[0]]) / n  # z x up: turns the tool z towards down
+        best = shifts[0] if shifts else zero
+        for frac in (1 / 3, 2 / 3, 1.0):
+            for s in (zero, best):
+                out.append((s, axis * max_tilt * frac))
+    return out

@@ -23,6 +23,7 @@ import numpy as np
 from pydantic import Field
 
 from t2a.errors import FeasibilityError
+from t2a.models import ComponentLibrary
 from t2a.models._base import Array, T2AModel
 from t2a.robot.motion import MotionLimits, sample_line, sample_transit
 
@@ -103,7 +104,39 @@ class ComponentCheck(T2AModel):
     grasp_yaw: tuple[int, int] = Field(
         default=(0, 0), description="quarter turns of the grasp at pick and at place"
     )
+    grasp_shift: tuple[float, float] = Field(
+        default=(0.0, 0.0),
+        description="the grasp point's offset from the centre of the gripped face at place, "
+        "in the component's target frame (x, y, m); (0, 0) for a centred grasp",
+    )
+    grasp_tilt: tuple[float, float] = Field(
+        default=(0.0, 0.0),
+        description="the tool's tilt off the part's normal at place, an in-plane rotation "
+        "vector in the component's target frame (rad); (0, 0) for a square grasp",
+    )
     cycle_time: float = Field(default=0.0, ge=0, description="s, gripper actions included")
+
+    def grasp(
+        self, library: ComponentLibrary, at: Literal["pick", "place"] = "place"
+    ) -> np.ndarray:
+        """The TCP in the component frame (4x4, m) as checked, at the source or the target.
+
+        Its inverse is the held part in the TCP frame. At the pick the shift and
+        tilt are turned with the part's symmetry (`t2a.robot.gripper.pick_shift`).
+        """
+        from t2a.robot.gripper import grasp_offset, turn_in_plane
+
+        k_pick, k_place = self.grasp_yaw
+        if at == "place":
+            return grasp_offset(self.kind, library, k_place, self.grasp_shift, self.grasp_tilt)
+        turn = k_place - k_pick
+        return grasp_offset(
+            self.kind,
+            library,
+            k_pick,
+            turn_in_plane(self.grasp_shift, turn),
+            turn_in_plane(self.grasp_tilt, turn),
+        )
 
     @property
     def ok(self) -> bool:
