@@ -7,14 +7,16 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import t2a
 from robot_plans import block_plan
 from t2a.models import AssemblyPlan, Cell, Component
 from t2a.robot import UR20, pose_to_matrix
 from t2a.robot.check import check_plan
-from t2a.robot.gripper import grasp_offset
-from t2a.robot.report import STEPS, FeasibilityReport
+from t2a.robot.gripper import grasp_candidates, grasp_offset
+from t2a.robot.report import STEPS, ComponentCheck, FeasibilityReport
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +55,7 @@ def test_place_step_puts_the_part_on_its_target(report, small_plan):
     for check, comp in zip(report.components, small_plan.components):
         place = next(s for s in check.steps if s.step == "place")
         tcp_build = base @ arm.fk(place.q) @ tcp
-        part = tcp_build @ np.linalg.inv(grasp_offset(comp.kind, small_plan.library, 0))
+        part = tcp_build @ np.linalg.inv(check.grasp(small_plan.library))
         np.testing.assert_allclose(part[:3, 3], comp.pose[:3], atol=1e-6)
         # the part's normal (z) agrees; its yaw may differ by the symmetry's quarter turns
         np.testing.assert_allclose(part[:3, 2], pose_to_matrix(comp.pose)[:3, 2], atol=1e-6)
@@ -183,3 +185,72 @@ def test_placing_from_below_is_an_unsupported_step():
     rep = check_plan(plan.model_copy(update={"components": (cube, under)}))
     ((index, step),) = rep.failures()
     assert index == 1 and step.step == "pre_place" and "from below" in step.reason
+
+
+# --- off-centre and tilted grasps --------------------------------------------------
+
+
+def _vertical_panel_rotation() -> np.ndarray:
+    """A panel on a -y face: x along build x, y up, normal (z) towards -y."""
+    return np.column_stack([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
+
+
+def test_grasp_candidates_move_up_first_on_a_vertical_panel():
+    lib = t2a.ComponentLibrary()
+    rot = _vertical_panel_rotation()
+    cands = grasp_candidates(lib, rot, max_shift=0.3, max_tilt=math.radians(30))
+    shift, tilt = cands[0]
+    up = rot[:, :2] @ shift
+    np.testing.assert_allclose(up, [0, 0, 0.3 * lib.panel_size[1]], atol=1e-12)
+    np.testing.assert_allclose(tilt, 0)
+    # every shift stays within the openings: at most 0.3 of a side per axis
+    for s, _ in cands:
+        assert np.all(np.abs(s) <= 0.3 * np.array(lib.panel_size) + 1e-12)
+    # the tilted ones bring the tool down onto the panel, by at most the limit
+    tilted = [(s, t) for s, t in cands if np.linalg.norm(t) > 0]
+    assert tilted
+    for s, t in tilted:
+        g = rot @ grasp_offset("panel", lib, 0, s, t)[:3, :3]
+        assert g[2, 2] < 0  # TCP z has a downward component
+        assert math.acos(np.clip(-g[:, 2] @ rot[:, 2], -1, 1)) <= math.radians(30) + 1e-9
+    # a horizontal panel gets shifts only
+    flat = grasp_candidates(lib, np.eye(3))
+    assert flat and all(np.linalg.norm(t) == 0 for _, t in flat)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    sx=st.floats(-0.03, 0.03),
+    sy=st.floats(-0.03, 0.03),
+    tx=st.floats(-0.5, 0.5),
+    ty=st.floats(-0.5, 0.5),
+    k_pick=st.integers(0, 3),
+    k_place=st.integers(0, 3),
+)
+def test_the_pick_grips_the_point_the_place_needs(sx, sy, tx, ty, k_pick, k_place):
+    """Held as picked, the part lands on its target at place, turned only by its symmetry."""
+    lib = t2a.ComponentLibrary()
+    check = ComponentCheck(
+        index=0,
+        kind="panel",
+        pose=np.zeros(6),
+        steps=(),
+        grasp_yaw=(k_pick, k_place),
+        grasp_shift=(sx, sy),
+        grasp_tilt=(tx, ty),
+    )
+    target = pose_to_matrix([0.3, -0.2, 0.55, 1.0, 0.2, -0.4])
+    tcp = target @ check.grasp(lib, "place")
+    part = tcp @ np.linalg.inv(check.grasp(lib, "pick"))
+    np.testing.assert_allclose(part[:3, 3], target[:3, 3], atol=1e-9)
+    np.testing.assert_allclose(part[:3, 2], target[:3, 2], atol=1e-9)
+    turn = target[:3, :3].T @ part[:3, :3]
+    angle = math.atan2(turn[1, 0], turn[0, 0])
+    quarters = angle / (math.pi / 2)
+    assert abs(quarters - round(quarters)) < 1e-9
+
+
+def test_a_centred_grasp_is_recorded_as_zero(report):
+    assert all(
+        c.grasp_shift == (0.0, 0.0) and c.grasp_tilt == (0.0, 0.0) for c in report.components
+    )

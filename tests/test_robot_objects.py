@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 import t2a
 from t2a.executors import validate_urscript
+from t2a.robot import pose_to_matrix
 
 
 def _plan(prompt: str, part: str | None, direction: str | None = "+z") -> t2a.AssemblyPlan:
@@ -53,3 +55,33 @@ def test_shelf_passes():
     plan = _plan("build a shelf with two tiers", None)
     report = t2a.check_plan(plan)
     assert report.ok, report.summary()
+
+
+@pytest.fixture(scope="module")
+def chair_design():
+    """The main job: the offline chair with the heuristic's panels (seat and backrest)."""
+    return t2a.Design.from_prompt("Make me a chair", image_size=64)
+
+
+@pytest.mark.slow
+def test_backrest_panels_above_the_seat_need_an_off_centre_grasp(chair_design):
+    """A vertical panel right above a horizontal surface: feasible only off centre."""
+    d = chair_design
+    assert d.feasible, d.feasibility.summary()
+    report = d.feasibility
+    moved = [c for c in report.components if c.grasp_shift != (0.0, 0.0)]
+    assert moved, "no panel needed an off-centre grasp"
+    lib = d.plan.library
+    for c in moved:
+        comp = d.plan.components[c.index]
+        rot = pose_to_matrix(comp.pose)[:3, :3]
+        assert abs(comp.approach[2]) < 1e-9  # on a vertical face
+        assert (rot[:, :2] @ np.array(c.grasp_shift))[2] > 0  # moved up, away from the seat
+        assert np.all(np.abs(c.grasp_shift) <= 0.3 * np.array(lib.panel_size) + 1e-12)
+    # the same plan with the grasp kept centred fails exactly there
+    centred = t2a.check_plan(d.plan, max_grasp_shift=0.0, max_grasp_tilt=0.0)
+    failing = {i for i, _ in centred.failures()}
+    assert failing and failing <= {c.index for c in moved}
+    # the program carries the checked grasp: the payload's centre of gravity moves with it
+    program = t2a.get_executor("urscript").execute(d.plan, None, report).program
+    assert validate_urscript(program) == []

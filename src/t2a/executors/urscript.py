@@ -25,6 +25,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from t2a.errors import ExecutionError
 from t2a.models import AssemblyPlan, Cell
 from t2a.robot.gripper import gripper_shape
+from t2a.robot.kinematics import pose_to_matrix
 from t2a.robot.report import FeasibilityReport, Segment
 
 __all__ = ["GripperCalls", "sanitize_comment", "urscript_program"]
@@ -144,10 +145,13 @@ def urscript_program(
     tcp_z = float(g.tcp[2])
     grip_cog = [0.0, 0.0, 0.4 * tcp_z]
 
-    def payload(part_mass: float, part_z: float) -> str:
+    tool_tcp = pose_to_matrix(g.tcp)
+
+    def payload(part_mass: float, part_cog: np.ndarray) -> str:
+        """Gripper plus part; ``part_cog`` is the part's centre in tool0 (m)."""
         m = shape.mass + part_mass
-        cz = (shape.mass * grip_cog[2] + part_mass * part_z) / m
-        return f"set_target_payload({_num(m)}, {_list([0.0, 0.0, cz])})"
+        cog = (shape.mass * np.asarray(grip_cog) + part_mass * part_cog) / m
+        return f"set_target_payload({_num(m)}, {_list(cog)})"
 
     lines = [f"def {name}():"]
     body: list[str] = []
@@ -157,7 +161,7 @@ def urscript_program(
         add("# " + sanitize_comment(c))
     add(f"# checked build time {report.total_time:.1f} s; joint speed {v_j:.3f} rad/s")
     add(f"set_tcp({_pose(g.tcp)})")
-    add(payload(0.0, 0.0))
+    add(payload(0.0, np.zeros(3)))
     for line in gripper.setup:
         add(line.format(**fill))
     add(f"movej({_list(report.home)}, a={_num(a_j)}, v={_num(v_j)})")
@@ -172,15 +176,16 @@ def urscript_program(
             add(f"# skipped: {bad.step if bad else ''}: {reason}")
             continue
         mass = lib.cube_mass if comp.kind == "structural" else lib.panel_mass
-        half = lib.cube_edge / 2 if comp.kind == "structural" else lib.panel_thickness / 2
+        # the part's centre in tool0 through the checked grasp (off-centre grasps included)
+        part_cog = (tool_tcp @ np.linalg.inv(check.grasp(lib, "pick")))[:3, 3]
         for seg in check.segments:
             add(_move(seg, a_j, v_j, a_l))
             if seg.step == "pick":
                 add(gripper.close.format(**fill))
-                add(payload(mass, tcp_z + half))
+                add(payload(mass, part_cog))
             elif seg.step == "place":
                 add(gripper.release.format(**release))
-                add(payload(0.0, 0.0))
+                add(payload(0.0, np.zeros(3)))
     for seg in report.final:
         add(_move(seg, a_j, v_j, a_l))
     lines += ["  " + b for b in body]
