@@ -53,6 +53,8 @@ def analytic_ik(params: URParams, pose: np.ndarray) -> np.ndarray:
     spherical-like wrist (θ1 from the wrist centre, the wrist from a Z-Y-Z
     decomposition, θ2 and θ3 from a planar two-link problem). Values are in
     (-π, π]; they are exact up to rounding and used to seed the Newton refinement.
+    At a wrist singularity (θ5 = 0 or π) one representative per branch is given,
+    with θ6 = 0.
 
     Args:
         params: the arm's DH parameters.
@@ -77,9 +79,14 @@ def analytic_ik(params: URParams, pose: np.ndarray) -> np.ndarray:
             t5 = sign * math.acos(c5)
             sb = -math.sin(t5)  # R16 = Rz(t234) Ry(-t5) Rz(t6)
             if abs(sb) < 1e-10:
-                continue  # wrist singularity: infinitely many solutions
-            t234 = math.atan2(r16[1, 2] / sb, r16[0, 2] / sb)
-            t6 = math.atan2(r16[2, 1] / sb, -r16[2, 0] / sb)
+                # wrist singularity (wrists 1 and 3 aligned): only t234 + t6 (or
+                # t234 - t6) is fixed; take t6 = 0, R16 = Rz(t234) Ry(-t5)
+                cb = math.cos(t5)
+                t234 = math.atan2(cb * r16[1, 0], cb * r16[0, 0])
+                t6 = 0.0
+            else:
+                t234 = math.atan2(r16[1, 2] / sb, r16[0, 2] / sb)
+                t6 = math.atan2(r16[2, 1] / sb, -r16[2, 0] / sb)
             z4 = r01 @ np.array([math.sin(t234), -math.cos(t234), 0.0])
             p3 = p5 - d5 * z4 - d4 * r01[:, 2] - np.array([0.0, 0.0, d1])
             x, y = r01[:, 0] @ p3, r01[:, 1] @ p3
