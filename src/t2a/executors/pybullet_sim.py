@@ -33,6 +33,7 @@ from scipy.spatial.transform import Rotation
 from t2a.errors import ExecutionError
 from t2a.executors.report import ComponentResult, ExecutionReport
 from t2a.models import AssemblyPlan, Cell, ComponentLibrary
+from t2a.robot.collision import inside_corners
 from t2a.robot.gripper import gripper_shape, held_size
 from t2a.robot.kinematics import pose_to_matrix
 from t2a.robot.report import FeasibilityReport
@@ -275,6 +276,7 @@ def simulate(
         qd[1:] = np.diff(tl.q, axis=0) / step
     events = {idx: (kind, comp) for idx, kind, comp in tl.events}
     quarters = lib.panel_size[0] == lib.panel_size[1]
+    corners = inside_corners(plan.components, lib, report.margin)
     images: list[Any] = []
     frame_files: list[str] = []
     results: dict[int, dict[str, Any]] = {}
@@ -302,6 +304,10 @@ def simulate(
                     mass = lib.cube_mass if comp.kind == "structural" else lib.panel_mass
                     held_body = world.part(comp.kind, src, mass)
                     world.ignore_robot(held_body)
+                    # panels the plan puts into each other at an inside corner, as checked
+                    for j in corners.get(comp_i, ()):
+                        if j in placed:
+                            p.setCollisionFilterPair(held_body, placed[j], -1, -1, 0)
                     results[comp_i] = {"contacts": set()}
                 world.set_arm(tl.q[i], qd[i])
                 world.step()

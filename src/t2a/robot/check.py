@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from t2a.errors import FeasibilityError
 from t2a.models import AssemblyPlan, Cell, Component, ComponentLibrary
-from t2a.robot.collision import CollisionScene, holding_transform
+from t2a.robot.collision import CollisionScene, holding_transform, inside_corners
 from t2a.robot.gripper import (
     MAX_GRASP_SHIFT,
     MAX_GRASP_TILT,
@@ -46,37 +46,6 @@ class _Fail(Exception):
     def __init__(self, step: Step, reason: str, tcp: np.ndarray, *, reachable: bool = True) -> None:
         super().__init__(reason)
         self.step, self.reason, self.reachable, self.tcp = step, reason, reachable, tcp
-
-
-def _inside_corners(
-    components: tuple[Component, ...], lib: ComponentLibrary, margin: float
-) -> dict[int, tuple[int, ...]]:
-    """Panel -> earlier panels its target box overlaps by at most one thickness.
-
-    Two panels on the faces of an inside corner (a seat panel and the backrest
-    panel above it) overlap by one panel thickness in the finished object as the
-    plan gives it (`t2a.assembly.corridor`); the held panel is excused from
-    colliding with those, nothing else is.
-    """
-    idx = [k for k, c in enumerate(components) if c.kind == "panel"]
-    if len(idx) < 2:
-        return {}
-    lo, hi = [], []
-    for k in idx:
-        c = components[k]
-        rot = pose_to_matrix(c.pose)[:3, :3]
-        half = 0.5 * np.abs(rot) @ held_size("panel", lib)
-        lo.append(c.pose[:3] - half)
-        hi.append(c.pose[:3] + half)
-    lo_a, hi_a = np.array(lo), np.array(hi)
-    depth = np.minimum(hi_a[:, None], hi_a[None]) - np.maximum(lo_a[:, None], lo_a[None])
-    lap = depth.min(axis=2)  # (n, n): overlap along the thinnest axis, m
-    corner = (lap > 2 * margin) & (lap <= lib.panel_thickness + 1e-9)
-    out: dict[int, tuple[int, ...]] = {}
-    for a, b in zip(*np.nonzero(np.triu(corner, 1))):
-        later, earlier = max(idx[a], idx[b]), min(idx[a], idx[b])
-        out[later] = (*out.get(later, ()), earlier)
-    return out
 
 
 class _Checker:
@@ -109,7 +78,7 @@ class _Checker:
             half = 0.5 * np.abs(rot[2]) @ held_size(c.kind, self.lib)
             tops.append(max(tops[-1], float(c.pose[2] + half)))
         self.tops = tops
-        self.corners = _inside_corners(plan.components, self.lib, margin)
+        self.corners = inside_corners(plan.components, self.lib, margin)
         self.lever = np.array(
             [p.reach + tool, p.reach + tool, abs(p.a3) + wrist, wrist, p.d6 + tool, tool]
         )

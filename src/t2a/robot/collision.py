@@ -31,7 +31,7 @@ from t2a.models import Cell, Component, ComponentLibrary
 from t2a.robot.gripper import grasp_offset, gripper_shape, held_size
 from t2a.robot.kinematics import URArm, pose_to_matrix
 
-__all__ = ["CollisionScene", "Contact"]
+__all__ = ["CollisionScene", "Contact", "inside_corners"]
 
 
 @dataclass(frozen=True)
@@ -458,3 +458,43 @@ def holding_transform(
     `t2a.robot.gripper.grasp_offset`.
     """
     return np.linalg.inv(grasp_offset(kind, library, yaw_index, shift, tilt))
+
+
+def inside_corners(
+    components: tuple[Component, ...], lib: ComponentLibrary, margin: float
+) -> dict[int, tuple[int, ...]]:
+    """Panel -> earlier panels its target box overlaps by at most one thickness.
+
+    Two panels on the faces of an inside corner (a seat panel and the backrest
+    panel above it) overlap by one panel thickness in the finished object as the
+    plan gives it (`t2a.assembly.corridor`); the held panel is excused from
+    colliding with those, nothing else is (`CollisionScene.excuse`; the PyBullet
+    executor turns their contact off the same way).
+
+    Args:
+        components: the plan's components in build order (build frame).
+        lib: component sizes.
+        margin: the box shrink per side (m) the checks use.
+
+    Returns:
+        ``{later panel index: (earlier panel indices, ...)}``.
+    """
+    idx = [k for k, c in enumerate(components) if c.kind == "panel"]
+    if len(idx) < 2:
+        return {}
+    lo, hi = [], []
+    for k in idx:
+        c = components[k]
+        rot = pose_to_matrix(c.pose)[:3, :3]
+        half = 0.5 * np.abs(rot) @ held_size("panel", lib)
+        lo.append(c.pose[:3] - half)
+        hi.append(c.pose[:3] + half)
+    lo_a, hi_a = np.array(lo), np.array(hi)
+    depth = np.minimum(hi_a[:, None], hi_a[None]) - np.maximum(lo_a[:, None], lo_a[None])
+    lap = depth.min(axis=2)  # (n, n): overlap along the thinnest axis, m
+    corner = (lap > 2 * margin) & (lap <= lib.panel_thickness + 1e-9)
+    out: dict[int, tuple[int, ...]] = {}
+    for a, b in zip(*np.nonzero(np.triu(corner, 1))):
+        later, earlier = max(idx[a], idx[b]), min(idx[a], idx[b])
+        out[later] = (*out.get(later, ()), earlier)
+    return out
