@@ -15,6 +15,7 @@ from robot_plans import block_plan
 from t2a.models import AssemblyPlan, Cell, Component
 from t2a.robot import UR20, pose_to_matrix
 from t2a.robot.check import check_plan
+from t2a.robot.collision import inside_corners
 from t2a.robot.gripper import grasp_candidates, grasp_offset
 from t2a.robot.report import STEPS, ComponentCheck, FeasibilityReport
 
@@ -254,3 +255,38 @@ def test_a_centred_grasp_is_recorded_as_zero(report):
     assert all(
         c.grasp_shift == (0.0, 0.0) and c.grasp_tilt == (0.0, 0.0) for c in report.components
     )
+
+
+def test_panels_meeting_at_an_inside_corner_are_found():
+    """A seat panel and the backrest panel above it overlap by one thickness, no more."""
+    lib = t2a.ComponentLibrary()
+    t = lib.panel_thickness
+    seat = Component(
+        kind="panel",
+        t=1,
+        s=1,
+        pose=[0, 0.15, 0.5 + t / 2, 0, 0, 0],
+        approach=[0, 0, -1],
+        voxel=(0, 1, 4),
+        face="+z",
+    )
+    back = Component(
+        kind="panel",
+        t=1,
+        s=1,
+        pose=[0, 0.2 - t / 2, 0.55, math.pi / 2, 0, 0],
+        approach=[0, 1, 0],
+        voxel=(0, 2, 5),
+        face="-y",
+    )
+    apart = Component(
+        kind="panel",
+        t=1,
+        s=1,
+        pose=[0.3, 0.15, 0.5 + t / 2, 0, 0, 0],
+        approach=[0, 0, -1],
+        voxel=(0, 1, 4),
+        face="+z",
+    )
+    assert inside_corners((seat, apart, back), lib, 0.001) == {2: (0,)}
+    assert inside_corners((seat, apart), lib, 0.001) == {}
