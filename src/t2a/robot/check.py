@@ -292,7 +292,8 @@ class _Checker:
     ) -> tuple[ComponentCheck, np.ndarray]:
         """Check one component: the centred grasp first, then off-centre ones for panels.
 
-        When a panel's centred grasp fails at a place step, the grasp point moves
+        When a panel's centred grasp collides at a place step (out-of-reach poses
+        are not retried: a few centimetres do not bring them in), the grasp point moves
         off the centre of its outer face (`t2a.robot.gripper.grasp_shifts`, up
         first on a vertical face) for each place yaw; a candidate whose place
         poses are unreachable or collide standing still is skipped before its
@@ -303,7 +304,7 @@ class _Checker:
         if result.ok or comp.kind != "panel" or max(self.max_shift, self.max_tilt) <= 0:
             return result, q
         bad = result.failure()
-        if bad is None or bad.step not in ("pre_place", "place", "retreat"):
+        if bad is None or bad.step not in ("pre_place", "place", "retreat") or not bad.reachable:
             return result, q
         rot = pose_to_matrix(comp.pose)[:3, :3]
         to_robot = self.base[:3, 3] - np.asarray(comp.pose[:3], float)
