@@ -19,12 +19,12 @@ import csv
 import io
 import json
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from t2a._files import write_atomic
 from t2a.assembly.bom import bill_of_materials
 from t2a.assembly.components import component_boxes
 from t2a.errors import PlanError
@@ -88,22 +88,6 @@ _TRIANGLES = np.array(
 )  # fmt: skip
 
 
-def _write_atomic(path: str | os.PathLike[str], data: bytes) -> Path:
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return target
-
-
 def plan_json(plan: AssemblyPlan, *, indent: int | None = None) -> str:
     """The text of ``plan.json``: the model JSON plus the lists ``C``, ``T`` and ``S``."""
     data: dict[str, Any] = json.loads(plan.model_dump_json())
@@ -115,7 +99,7 @@ def plan_json(plan: AssemblyPlan, *, indent: int | None = None) -> str:
 
 def save_plan(plan: AssemblyPlan, path: str | os.PathLike[str]) -> Path:
     """Write ``plan.json`` atomically; returns its path."""
-    return _write_atomic(path, plan_json(plan, indent=1).encode("utf-8"))
+    return write_atomic(path, plan_json(plan, indent=1).encode("utf-8"))
 
 
 def load_plan(path: str | os.PathLike[str]) -> AssemblyPlan:
@@ -165,7 +149,7 @@ def components_csv(plan: AssemblyPlan) -> str:
 
 def save_components_csv(plan: AssemblyPlan, path: str | os.PathLike[str]) -> Path:
     """Write the components CSV atomically; returns its path."""
-    return _write_atomic(path, components_csv(plan).encode("utf-8"))
+    return write_atomic(path, components_csv(plan).encode("utf-8"))
 
 
 def _boxes_mesh(mins: np.ndarray, maxs: np.ndarray, color: tuple[int, ...]) -> Any:
@@ -201,7 +185,7 @@ def assembly_scene(plan: AssemblyPlan) -> Any:
 def save_assembly_glb(plan: AssemblyPlan, path: str | os.PathLike[str]) -> Path:
     """Write ``assembly.glb`` atomically (cubes and panels coloured); returns its path."""
     data = assembly_scene(plan).export(file_type="glb")
-    return _write_atomic(path, bytes(data))
+    return write_atomic(path, bytes(data))
 
 
 def render_assembly(
@@ -242,10 +226,10 @@ def export_plan(
         "plan.json": save_plan(plan, root / "plan.json"),
         "components.csv": save_components_csv(plan, root / "components.csv"),
         "assembly.glb": save_assembly_glb(plan, root / "assembly.glb"),
-        "bom.json": _write_atomic(
+        "bom.json": write_atomic(
             root / "bom.json", bill_of_materials(plan).model_dump_json(indent=1).encode()
         ),
     }
     if picture:
-        written["assembly.png"] = _write_atomic(root / "assembly.png", render_assembly(plan))
+        written["assembly.png"] = write_atomic(root / "assembly.png", render_assembly(plan))
     return written

@@ -19,6 +19,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+from t2a._files import write_atomic
 from t2a.errors import T2AError
 from t2a.evaluation.manifest import BenchObject, Manifest, agreement, covered_parts, load_manifest
 
@@ -199,10 +200,8 @@ def write_results(results: Sequence[BenchResult], folder: str | Path) -> Path:
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     data = {"results": [asdict(r) for r in results], "summary": summarize(results)}
-    tmp = folder / "results.json.tmp"
-    tmp.write_text(json.dumps(data, indent=2), encoding="utf-8")
-    os.replace(tmp, folder / "results.json")
-    (folder / "results.md").write_text(markdown_table(results) + "\n", encoding="utf-8")
+    write_atomic(folder / "results.json", json.dumps(data, indent=2))
+    write_atomic(folder / "results.md", markdown_table(results) + "\n")
     try:
         import matplotlib
 

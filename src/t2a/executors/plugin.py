@@ -7,13 +7,11 @@ checked.
 
 from __future__ import annotations
 
-import os
-import tempfile
-from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from t2a._files import write_atomic
 from t2a.errors import ExecutionError
 from t2a.executors.report import ExecutionReport
 from t2a.executors.urscript import GripperCalls, urscript_program
@@ -43,18 +41,6 @@ def _checked(plan: AssemblyPlan, cell: Cell | None, feasibility: Any) -> tuple[C
             f"expected a t2a.FeasibilityReport from t2a.check_plan, got {type(feasibility)!r}"
         )
     return cell, feasibility
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="ascii") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 class _ScriptOptions(BaseModel):
@@ -92,7 +78,7 @@ class URScriptExecutor(Executor):
         )
         check_urscript(text, functions=opts.gripper.functions)
         if opts.path is not None:
-            _write_atomic(Path(opts.path), text)
+            write_atomic(opts.path, text)
         skipped = sum(not c.ok for c in feasibility.components)
         return ExecutionReport(
             executor=self.name,

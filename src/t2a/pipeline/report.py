@@ -5,9 +5,10 @@ from __future__ import annotations
 import base64
 import html
 import json
-import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+from t2a._files import write_atomic
 
 if TYPE_CHECKING:
     from t2a.pipeline.design import Design
@@ -178,8 +179,4 @@ def render_report(design: Design, folder: Path) -> str:
 
 def write_report(design: Design, folder: Path) -> Path:
     """Write ``folder/report.html`` atomically and return its path."""
-    path = folder / "report.html"
-    tmp = path.with_suffix(".html.tmp")
-    tmp.write_text(render_report(design, folder), encoding="utf-8")
-    os.replace(tmp, path)
-    return path
+    return write_atomic(folder / "report.html", render_report(design, folder))

@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from t2a._files import write_atomic
 from t2a.errors import FeasibilityError
 
 if TYPE_CHECKING:
@@ -37,8 +37,6 @@ def simulate_design(design: Design, folder: Path, *, gif: Path | None = None) ->
         design.plan, design.options.cell, design.feasibility, **options
     )
     result = {"ok": report.ok, "message": report.message, **report.stats}
-    tmp = folder / "simulation.json.tmp"
-    tmp.write_text(json.dumps(result, indent=2), encoding="utf-8")
-    os.replace(tmp, folder / "simulation.json")
+    write_atomic(folder / "simulation.json", json.dumps(result, indent=2))
     write_report(design, folder)
     return result

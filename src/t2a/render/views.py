@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import ConfigDict, Field, model_validator
 
+from t2a._files import write_atomic
 from t2a.errors import RenderError
 from t2a.models._base import T2AModel
 
@@ -134,15 +134,7 @@ class LabelViews(T2AModel):
         paths = []
         for i, (name, data) in enumerate(zip(self.views, self.images)):
             safe = name if name.replace("-", "").isalpha() else f"view{i}"
-            path = out / f"{prefix}_{safe}.png"
-            fd, tmp = tempfile.mkstemp(dir=out, prefix=f".{path.name}.", suffix=".tmp")
-            try:
-                with os.fdopen(fd, "wb") as fh:
-                    fh.write(data)
-                os.replace(tmp, path)
-            finally:
-                Path(tmp).unlink(missing_ok=True)
-            paths.append(path)
+            paths.append(write_atomic(out / f"{prefix}_{safe}.png", data))
         return paths
 
 
