@@ -43,6 +43,23 @@ def _checked(plan: AssemblyPlan, cell: Cell | None, feasibility: Any) -> tuple[C
     return cell, feasibility
 
 
+def _validated_program(
+    plan: AssemblyPlan, cell: Cell, feasibility: FeasibilityReport, opts: Any
+) -> str:
+    """The URScript of the checked motion, refused if the validator finds a fault."""
+    text = urscript_program(
+        plan,
+        feasibility,
+        cell,
+        name=opts.name,
+        gripper=opts.gripper,
+        comments=opts.comments,
+        force=opts.force,
+    )
+    check_urscript(text, functions=opts.gripper.functions)
+    return text
+
+
 class _ScriptOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
@@ -67,16 +84,7 @@ class URScriptExecutor(Executor):
         """Write the program; the report carries its text and path."""
         opts = self.parse_options(options)
         cell, feasibility = _checked(plan, cell, feasibility)
-        text = urscript_program(
-            plan,
-            feasibility,
-            cell,
-            name=opts.name,
-            gripper=opts.gripper,
-            comments=opts.comments,
-            force=opts.force,
-        )
-        check_urscript(text, functions=opts.gripper.functions)
+        text = _validated_program(plan, cell, feasibility, opts)
         if opts.path is not None:
             write_atomic(opts.path, text)
         skipped = sum(not c.ok for c in feasibility.components)
@@ -109,16 +117,7 @@ class URSocketExecutor(Executor):
 
         opts = self.parse_options(options)
         cell, feasibility = _checked(plan, cell, feasibility)
-        text = urscript_program(
-            plan,
-            feasibility,
-            cell,
-            name=opts.name,
-            gripper=opts.gripper,
-            comments=opts.comments,
-            force=opts.force,
-        )
-        check_urscript(text, functions=opts.gripper.functions)
+        text = _validated_program(plan, cell, feasibility, opts)
         sent = send_program(text, opts.host, opts.port, timeout=opts.timeout)
         return ExecutionReport(
             executor=self.name,
