@@ -38,11 +38,13 @@ class _Progress:
                 print(f"\r[{bar}] {stage}...".ljust(60), end="", file=sys.stderr, flush=True)
             return
         took = time.perf_counter() - self.start
-        if self.tty:
-            if n == len(STAGES):
-                print("\r".ljust(61) + "\r", end="", file=sys.stderr, flush=True)
-        else:
+        if not self.tty:
             print(f"t2a: [{n}/{len(STAGES)}] {stage} {took:.2f} s", file=sys.stderr)
+
+    def finish(self) -> None:
+        """Clear the progress bar, so that what follows starts on a clean line."""
+        if self.tty and not self.quiet:
+            print("\r".ljust(61) + "\r", end="", file=sys.stderr, flush=True)
 
 
 def _slug(text: str) -> str:
@@ -148,11 +150,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     progress = _Progress(quiet=args.json)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        if args.mesh is not None:
-            design = Design.from_mesh(args.mesh, args.prompt, progress=progress, **options)
-        else:
-            options["generator"] = args.generator
-            design = Design.from_prompt(args.prompt, progress=progress, **options)
+        try:
+            if args.mesh is not None:
+                design = Design.from_mesh(args.mesh, args.prompt, progress=progress, **options)
+            else:
+                options["generator"] = args.generator
+                design = Design.from_prompt(args.prompt, progress=progress, **options)
+        finally:
+            progress.finish()
     for w in caught:
         print(f"t2a: warning: {w.message}", file=sys.stderr)
     folder = args.out or Path("runs") / _slug(args.prompt)
