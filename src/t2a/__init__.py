@@ -42,6 +42,7 @@ from t2a.models import (
     Gripper,
     LabeledFaces,
     Mesh,
+    Turntable,
     VoxelGrid,
 )
 from t2a.plugins import (
@@ -120,6 +121,7 @@ __all__ = [
     "FeasibilityError",
     "GeneratorError",
     "Gripper",
+    "Turntable",
     "LabeledFaces",
     "Mesh",
     "MeshError",

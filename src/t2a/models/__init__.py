@@ -1,7 +1,7 @@
 """The typed core: pure-value pydantic models passed between the stages."""
 
 from t2a.models.assignment import Assignment, Exchange
-from t2a.models.cell import Cell, Gripper
+from t2a.models.cell import Cell, Gripper, Turntable
 from t2a.models.directions import DIRECTIONS, NORMALS, Direction
 from t2a.models.faces import FaceRegion, LabeledFaces
 from t2a.models.library import ComponentLibrary
@@ -23,5 +23,6 @@ __all__ = [
     "Gripper",
     "LabeledFaces",
     "Mesh",
+    "Turntable",
     "VoxelGrid",
 ]

@@ -10,7 +10,7 @@ from pydantic import Field, model_validator
 
 from t2a.models._base import Array, T2AModel
 
-__all__ = ["Cell", "Gripper"]
+__all__ = ["Cell", "Gripper", "Turntable"]
 
 _HOME = np.array([0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0])
 
@@ -40,6 +40,55 @@ class Gripper(T2AModel):
         return self
 
 
+class Turntable(T2AModel):
+    """A rotary table under the build plate: it turns the structure about the build z axis.
+
+    A 1 m object with panels on every side cannot be built by one arm from one
+    base pose: the far side's panels are out of reach and the near side's are
+    too close to the base. The turntable presents each side to the arm. Its
+    axis is the build frame's z axis (the plate centre); at angle 0 the build
+    frame is the cell frame, in which every other `Cell` pose is given. A turn
+    by ``angle`` rotates the plate and everything on it by ``angle`` (rad,
+    counter-clockwise seen from above); the robot and the sources stay.
+
+    The table stops at multiples of ``step``. The robot's program commands it
+    through the controller's general purpose registers with a handshake that a
+    PLC or the table's own controller answers (`t2a.executors.urscript`):
+    the target angle in millidegrees on output integer register
+    ``angle_register``, a request on output boolean register
+    ``request_register``, and the table's "in position" on input boolean
+    register ``done_register``.
+    """
+
+    radius: float = Field(default=0.6, gt=0, description="the round top's radius, metres")
+    step: float = Field(
+        default=math.pi / 2, gt=0, le=2 * math.pi, description="angle between stops, rad"
+    )
+    speed: float = Field(default=math.radians(45), gt=0, description="top speed, rad/s")
+    acceleration: float = Field(default=math.radians(90), gt=0, description="rad/s^2")
+    settle: float = Field(default=0.5, ge=0, description="s, after each turn")
+    angle_register: int = Field(default=24, ge=0, le=47, description="output int register")
+    request_register: int = Field(default=64, ge=0, le=127, description="output bool register")
+    done_register: int = Field(default=64, ge=0, le=127, description="input bool register")
+
+    def stops(self) -> np.ndarray:
+        """The angles the table stops at, wrapped into (-pi, pi] (rad), smallest turn first."""
+        n = max(1, round(2 * math.pi / self.step))
+        angles = np.remainder(self.step * np.arange(n) + math.pi, 2 * math.pi) - math.pi
+        angles[angles <= -math.pi + 1e-12] = math.pi
+        return angles[np.lexsort((-angles, np.abs(angles)))]
+
+    def turn_duration(self, start: float, end: float) -> float:
+        """Seconds for a turn from ``start`` to ``end`` (rad): trapezoidal profile plus settle."""
+        delta = abs(end - start)
+        if delta < 1e-12:
+            return 0.0
+        v, a = self.speed, self.acceleration
+        cruise = delta >= v * v / a  # reaches top speed
+        moving = delta / v + v / a if cruise else 2.0 * math.sqrt(delta / a)
+        return moving + self.settle
+
+
 class Cell(T2AModel):
     """The robot cell, in the build frame (origin at the plate centre, z up, metres).
 
@@ -49,6 +98,11 @@ class Cell(T2AModel):
     thickness per pick: the default 100 panels of 5 mm stand 0.5 m tall on a
     stand whose top is 2 cm above the plate, so the last panel is still
     picked above the plate.
+
+    With a ``turntable`` (the default) the build plate is its round top
+    (``turntable.radius``, ``plate_thickness`` thick) and turns with it;
+    ``plate_size`` is the square plate of a cell without one. A turn is used
+    only when the arm cannot place a component at the current angle.
     """
 
     robot: str = Field(default="ur20", description="robot model name")
@@ -72,6 +126,10 @@ class Cell(T2AModel):
     s1_count: int = Field(default=100, ge=1, description="panels in a full stack")
     safe_height: float = Field(default=0.15, gt=0, description="h_safe, metres")
     gripper: Gripper = Field(default_factory=Gripper)
+    turntable: Turntable | None = Field(
+        default_factory=Turntable,
+        description="the rotary table under the plate; None for a fixed plate",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Cell:

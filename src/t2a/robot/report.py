@@ -48,13 +48,15 @@ _Vec6 = Annotated[np.ndarray, Array(np.float64, (6,))]
 class Segment(T2AModel):
     """One motion, from rest to rest.
 
-    ``kind`` is ``"transit"`` (joint-space straight line, ``movej``) or
-    ``"line"`` (straight TCP move, ``movel``). ``path`` holds joint values (rad)
-    along it: the two ends for a transit, IK solutions at evenly spaced points
-    for a line. TCP poses are in the robot Base frame (m, rotation vector).
+    ``kind`` is ``"transit"`` (joint-space straight line, ``movej``),
+    ``"line"`` (straight TCP move, ``movel``) or ``"turn"`` (the turntable
+    turns from ``table[0]`` to ``table[1]`` while the arm stands still). ``path``
+    holds joint values (rad) along it: the two ends for a transit or a turn, IK
+    solutions at evenly spaced points for a line. TCP poses are in the robot
+    Base frame (m, rotation vector).
     """
 
-    kind: Literal["transit", "line"]
+    kind: Literal["transit", "line", "turn"]
     step: Step
     component: int = Field(description="index of the component it serves; -1 for home")
     holding: bool = Field(description="a component is in the gripper")
@@ -64,6 +66,10 @@ class Segment(T2AModel):
     length: float = Field(default=0.0, ge=0, description="TCP path length for a line, m")
     speed: float = Field(default=0.0, ge=0, description="TCP speed for a line, m/s")
     duration: float = Field(ge=0, description="s")
+    table: tuple[float, float] = Field(
+        default=(0.0, 0.0),
+        description="turntable angle at the start and the end (rad); equal unless a turn",
+    )
 
     @property
     def q_start(self) -> np.ndarray:
@@ -115,6 +121,11 @@ class ComponentCheck(T2AModel):
         "vector in the component's target frame (rad); (0, 0) for a square grasp",
     )
     cycle_time: float = Field(default=0.0, ge=0, description="s, gripper actions included")
+    table_angle: float = Field(
+        default=0.0,
+        description="turntable angle while this component is placed (rad); its target in "
+        "the cell frame is the build pose turned by it about the build z axis",
+    )
 
     def grasp(
         self, library: ComponentLibrary, at: Literal["pick", "place"] = "place"
