@@ -49,6 +49,22 @@ def test_program_arrives_whole(fresh_plugins):
     assert rep.stats["bytes"] == len(got)
 
 
+def test_program_with_a_turn_arrives_whole(fresh_plugins):
+    import math
+
+    from test_executor_turntable_script import with_turns
+
+    plan = block_plan(2, 1, 1, top_panels=False)
+    report = with_turns(t2a.check_plan(plan), {1: math.pi / 2})
+    server = _Server()
+    rep = t2a.get_executor("ursocket").execute(
+        plan, None, report, host="127.0.0.1", port=server.port
+    )
+    got = server.result()
+    assert got == rep.program and validate_urscript(got) == []
+    assert got.count("def t2a_turn_table(target):") == 1 and "t2a_turn_table(90000)" in got
+
+
 def test_unreachable_controller_is_a_clear_error():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

@@ -89,6 +89,7 @@ _LAZY: dict[str, str] = {
     "FeasibilityReport": "t2a.robot.report",
     "ExecutionReport": "t2a.executors.report",
     "urscript_program": "t2a.executors.urscript",
+    "TurntableCalls": "t2a.executors.urscript",
     "validate_urscript": "t2a.executors.validate",
 }
 

@@ -7,7 +7,12 @@ Each is an `executor` backend (`t2a.get_executor("urscript")`...) registered by
 from __future__ import annotations
 
 from t2a.executors.report import ComponentResult, ExecutionReport
-from t2a.executors.urscript import GripperCalls, sanitize_comment, urscript_program
+from t2a.executors.urscript import (
+    GripperCalls,
+    TurntableCalls,
+    sanitize_comment,
+    urscript_program,
+)
 from t2a.executors.validate import URSCRIPT_FUNCTIONS, check_urscript, validate_urscript
 
 __all__ = [
@@ -15,6 +20,7 @@ __all__ = [
     "ComponentResult",
     "ExecutionReport",
     "GripperCalls",
+    "TurntableCalls",
     "check_urscript",
     "sanitize_comment",
     "urscript_program",

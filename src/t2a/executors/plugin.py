@@ -14,7 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from t2a._files import write_atomic
 from t2a.errors import ExecutionError
 from t2a.executors.report import ExecutionReport
-from t2a.executors.urscript import GripperCalls, urscript_program
+from t2a.executors.urscript import GripperCalls, TurntableCalls, urscript_program
 from t2a.executors.validate import check_urscript
 from t2a.models import AssemblyPlan, Cell
 from t2a.plugins.backends import Executor
@@ -53,10 +53,11 @@ def _validated_program(
         cell,
         name=opts.name,
         gripper=opts.gripper,
+        turntable=opts.turntable,
         comments=opts.comments,
         force=opts.force,
     )
-    check_urscript(text, functions=opts.gripper.functions)
+    check_urscript(text, functions=opts.gripper.functions + opts.turntable.functions)
     return text
 
 
@@ -67,6 +68,7 @@ class _ScriptOptions(BaseModel):
     comments: tuple[str, ...] = ()
     force: bool = False
     gripper: GripperCalls = Field(default_factory=GripperCalls)
+    turntable: TurntableCalls = Field(default_factory=TurntableCalls)
 
 
 class URScriptExecutor(Executor):
@@ -163,12 +165,13 @@ class RTDEExecutor(Executor):
     description = "drive a UR controller over RTDE with ur_rtde (optional extra)"
 
     class Options(BaseModel):
-        """``host`` (default ``$T2A_RTDE_HOST``) and the gripper calls."""
+        """``host`` (default ``$T2A_RTDE_HOST``), the gripper and the turntable calls."""
 
         model_config = ConfigDict(extra="forbid")
 
         host: str | None = None
         gripper: GripperCalls = Field(default_factory=GripperCalls)
+        turntable: TurntableCalls = Field(default_factory=TurntableCalls)
 
     def execute(self, plan: Any, cell: Any, feasibility: Any, **options: Any) -> Any:
         """Run every checked segment on the controller."""
@@ -177,7 +180,9 @@ class RTDEExecutor(Executor):
         opts = self.parse_options(options)
         cell, feasibility = _checked(plan, cell, feasibility)
         host = rtde_host(opts.host)
-        count = run_rtde(plan, feasibility, cell, host=host, gripper=opts.gripper)
+        count = run_rtde(
+            plan, feasibility, cell, host=host, gripper=opts.gripper, turntable=opts.turntable
+        )
         return ExecutionReport(
             executor=self.name,
             ok=True,

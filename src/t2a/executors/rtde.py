@@ -3,7 +3,9 @@
 Optional: ``pip install "t2a[rtde]"`` (PyPI ``ur-rtde``). Each checked segment
 becomes one blocking call: ``moveJ`` to the checked joint values for transit
 moves, ``moveL`` to the TCP pose (Base frame) for straight moves; gripper
-actions run as one-line custom scripts.
+actions run as one-line custom scripts, and each turn of the turntable as a
+small custom script holding the turn handshake (`t2a.executors.urscript.TurntableCalls`),
+after a first turn to 0 before any motion.
 """
 
 from __future__ import annotations
@@ -14,7 +16,13 @@ from typing import Any
 import numpy as np
 
 from t2a.errors import ExecutionError
-from t2a.executors.urscript import GripperCalls
+from t2a.executors.urscript import (
+    GripperCalls,
+    TurntableCalls,
+    check_table_angles,
+    turntable_script,
+    uses_turntable,
+)
 from t2a.models import AssemblyPlan, Cell
 from t2a.robot.report import FeasibilityReport
 
@@ -54,6 +62,7 @@ def run_rtde(
     *,
     host: str | None = None,
     gripper: GripperCalls | None = None,
+    turntable: TurntableCalls | None = None,
     control: Any = None,
 ) -> int:
     """Run the checked motion on the controller; return the number of segments run.
@@ -64,6 +73,7 @@ def run_rtde(
         cell: the cell (default ``plan.cell``).
         host: the controller address (default ``$T2A_RTDE_HOST``).
         gripper: the gripper lines (default Robotiq URCap calls).
+        turntable: the turntable lines (default: the register handshake).
         control: an ``RTDEControlInterface``-like object (for tests); made from
             ``host`` when omitted.
     """
@@ -73,6 +83,9 @@ def run_rtde(
         )
     cell = cell or plan.cell
     gripper = gripper or GripperCalls()
+    table_calls = turntable or TurntableCalls()
+    use_table = uses_turntable(report, cell)
+    check_table_angles(report)
     rtde = control if control is not None else _control(rtde_host(host))
     g = cell.gripper
     fill = {"force": g.force, "pos": round(255 * (1 - g.open_width / g.stroke))}
@@ -85,14 +98,26 @@ def run_rtde(
         if not rtde.sendCustomScript(f"def t2a_gripper():\n  {line}\nend\n"):
             raise ExecutionError(f"the controller refused the gripper call {line!r}")
 
+    def turn(angle: float) -> None:
+        assert cell.turntable is not None  # uses_turntable raises otherwise
+        if not rtde.sendCustomScript(turntable_script(table_calls, cell.turntable, angle)):
+            raise ExecutionError(
+                f"the controller refused the turntable script (to {np.degrees(angle):.1f} deg)"
+            )
+
     rtde.setTcp(list(map(float, g.tcp)))
     for line in gripper.setup:
         script(line.format(**fill))
+    if use_table:
+        turn(0.0)
     rtde.moveJ(list(map(float, report.home)), v, a)
     script(gripper.open.format(**fill))
     count = 0
     for seg in report.segments():
-        if seg.kind == "transit":
+        if seg.kind == "turn":
+            turn(seg.table[1])
+            ok = True
+        elif seg.kind == "transit":
             ok = rtde.moveJ(list(map(float, seg.q_end)), v, a)
         else:
             ok = rtde.moveL(list(map(float, seg.tcp_end)), seg.speed, a_l)

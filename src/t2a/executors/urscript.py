@@ -9,6 +9,12 @@ The payload changes with ``set_target_payload`` when a part is picked or
 released. Gripper actions are Robotiq URCap calls by default and can be
 replaced (`GripperCalls`).
 
+With a turntable (`t2a.Turntable`) the program defines a helper,
+``t2a_turn_table(target)``, that commands the table through the controller's
+general purpose registers (`TurntableCalls`, replaceable too): it turns the
+table to 0 before any motion and to each checked angle at the report's
+``"turn"`` segments. The table is assumed at 0 when the program starts.
+
 Text from a person or a model (the prompt, part names, notes) only ever
 appears in comments, after `sanitize_comment`.
 """
@@ -23,12 +29,22 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from t2a.errors import ExecutionError
-from t2a.models import AssemblyPlan, Cell
+from t2a.models import AssemblyPlan, Cell, Turntable
 from t2a.robot.gripper import gripper_shape
 from t2a.robot.kinematics import pose_to_matrix
 from t2a.robot.report import FeasibilityReport, Segment
 
-__all__ = ["GripperCalls", "sanitize_comment", "urscript_program"]
+__all__ = [
+    "GripperCalls",
+    "TurntableCalls",
+    "check_table_angles",
+    "sanitize_comment",
+    "turn_call",
+    "turntable_definition",
+    "turntable_script",
+    "urscript_program",
+    "uses_turntable",
+]
 
 _NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]{0,62}$")
 
@@ -62,6 +78,123 @@ class GripperCalls(BaseModel):
             "rq_open_and_wait",
         )
     )
+
+
+class TurntableCalls(BaseModel):
+    """The URScript that turns the table; ``{placeholders}`` are filled in.
+
+    ``define`` is written once at the top of the program body (lines indented
+    relative to each other, as here); its placeholders are the registers of the
+    `t2a.Turntable`: ``{angle_register}``, ``{request_register}``,
+    ``{done_register}``. ``turn`` is the line of one turn, with
+    ``{millidegrees}`` (integer, the target angle in 1/1000 degree) and
+    ``{angle}`` (rad). ``functions`` names every function these lines call
+    that is neither a URScript built-in nor defined by ``define``, so the
+    validator accepts them.
+
+    The default is a four-phase handshake with a PLC or the table's own
+    controller: write the target to output integer register
+    ``angle_register``, raise output boolean ``request_register``, wait until
+    input boolean ``done_register`` ("in position") is high, drop the request,
+    wait until the input drops.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    define: tuple[str, ...] = (
+        "def t2a_turn_table(target):",
+        "  write_output_integer_register({angle_register}, target)",
+        "  write_output_boolean_register({request_register}, True)",
+        "  while not read_input_boolean_register({done_register}):",
+        "    sync()",
+        "  end",
+        "  write_output_boolean_register({request_register}, False)",
+        "  while read_input_boolean_register({done_register}):",
+        "    sync()",
+        "  end",
+        "end",
+    )
+    turn: str = "t2a_turn_table({millidegrees})"
+    functions: tuple[str, ...] = ()
+
+
+def turntable_definition(calls: TurntableCalls, table: Turntable) -> list[str]:
+    """``calls.define`` with the table's register numbers filled in (unindented lines)."""
+    regs = {
+        "angle_register": int(table.angle_register),
+        "request_register": int(table.request_register),
+        "done_register": int(table.done_register),
+    }
+    return [line.format(**regs) for line in calls.define]
+
+
+def turn_call(calls: TurntableCalls, angle: float) -> str:
+    """The line that turns the table to ``angle`` (rad, counter-clockwise from above)."""
+    if not math.isfinite(angle):
+        raise ExecutionError(f"refusing to turn the table to a non-finite angle ({angle})")
+    return calls.turn.format(millidegrees=round(math.degrees(angle) * 1000), angle=_num(angle))
+
+
+def turntable_script(
+    calls: TurntableCalls, table: Turntable, angle: float, *, name: str = "t2a_turn"
+) -> str:
+    """A whole program that turns the table to ``angle`` (rad) and returns when it is there.
+
+    For executors that send one action at a time (`t2a.executors.rtde`).
+    """
+    body = [*turntable_definition(calls, table), turn_call(calls, angle)]
+    return f"def {name}():\n" + "".join(f"  {line}\n" for line in body) + "end\n"
+
+
+def uses_turntable(report: FeasibilityReport, cell: Cell) -> bool:
+    """Whether running ``report`` turns the table: a turn segment or a component off angle 0.
+
+    Raises:
+        ExecutionError: the report turns the table but ``cell`` has none.
+    """
+    turns = any(s.kind == "turn" for s in report.segments())
+    off = any(c.ok and abs(c.table_angle) > _ANGLE_TOL for c in report.components)
+    if (turns or off) and cell.turntable is None:
+        raise ExecutionError(
+            "the report turns the turntable but the cell has none (cell.turntable is None); "
+            "check the plan in the cell it will run in"
+        )
+    return turns or off
+
+
+def check_table_angles(report: FeasibilityReport) -> None:
+    """Check that the motion of the feasible components is consistent in table angle.
+
+    The table starts at 0; each ``"turn"`` segment must start where the table
+    is and moves it to ``table[1]``; every other segment must run at the
+    table's angle, and each component's ``place`` at its ``table_angle``.
+
+    Raises:
+        ExecutionError: a segment was checked at another table angle than the
+            one the program would have the table at.
+    """
+    angle = 0.0
+    comps = [(c.index, c.table_angle, c.segments) for c in report.components if c.ok]
+    for index, placed, segments in [*comps, (-1, None, report.final)]:
+        for seg in segments:
+            if abs(seg.table[0] - angle) > _ANGLE_TOL:
+                raise ExecutionError(
+                    f"segment {seg.step!r} of component {index} was checked with the table at "
+                    f"{math.degrees(seg.table[0]):.3f} deg, but the table is at "
+                    f"{math.degrees(angle):.3f} deg there; re-run t2a.check_plan in this cell"
+                )
+            if seg.kind == "turn":
+                angle = seg.table[1]
+            elif seg.step == "place" and placed is not None and abs(placed - angle) > _ANGLE_TOL:
+                raise ExecutionError(
+                    f"component {index} is placed with the table at {math.degrees(angle):.3f} "
+                    f"deg but its table_angle is {math.degrees(placed):.3f} deg; re-run "
+                    "t2a.check_plan in this cell"
+                )
+
+
+#: Table angles closer than this are the same stop (rad).
+_ANGLE_TOL = 1e-6
 
 
 def sanitize_comment(text: object, limit: int = 160) -> str:
@@ -98,6 +231,7 @@ def urscript_program(
     *,
     name: str = "t2a_build",
     gripper: GripperCalls | None = None,
+    turntable: TurntableCalls | None = None,
     comments: Sequence[str] = (),
     force: bool = False,
     acceleration: float | None = None,
@@ -110,17 +244,21 @@ def urscript_program(
         cell: the cell (default ``plan.cell``); gripper TCP, widths and force.
         name: the program's function name (letters, digits, underscores).
         gripper: the gripper lines (default: Robotiq URCap calls).
+        turntable: the turntable lines (default: the register handshake of
+            `TurntableCalls`); written only when the motion turns the table.
         comments: free text (prompt, feedback...) for the header, sanitized.
         force: write the feasible components even when others fail (they are
             skipped with a comment); otherwise an infeasible report is refused.
         acceleration: ``movej`` acceleration (rad/s²); default the slowest joint's.
 
     Raises:
-        ExecutionError: the report is infeasible and ``force`` is false, or the
-            name is not a URScript identifier.
+        ExecutionError: the report is infeasible and ``force`` is false, the
+            name is not a URScript identifier, or the report turns a table the
+            cell does not have or was checked at other table angles.
     """
     cell = cell or plan.cell
     gripper = gripper or GripperCalls()
+    table_calls = turntable or TurntableCalls()
     if not _NAME.match(name):
         raise ExecutionError(f"program name {name!r} is not a URScript identifier")
     if not report.ok and not force:
@@ -153,17 +291,33 @@ def urscript_program(
         cog = (shape.mass * np.asarray(grip_cog) + part_mass * part_cog) / m
         return f"set_target_payload({_num(m)}, {_list(cog)})"
 
+    use_table = uses_turntable(report, cell)
+    check_table_angles(report)
     lines = [f"def {name}():"]
     body: list[str] = []
     add = body.append
+    if use_table:
+        assert cell.turntable is not None  # uses_turntable raises otherwise
+        body += turntable_definition(table_calls, cell.turntable)
     add(f"# t2a: {len(plan.components)} components for a {report.robot.upper()}")
     for c in comments:
         add("# " + sanitize_comment(c))
     add(f"# checked build time {report.total_time:.1f} s; joint speed {v_j:.3f} rad/s")
+    if use_table:
+        assert cell.turntable is not None
+        tt = cell.turntable
+        add("# turntable: assumed at 0 when the program starts")
+        if any("_register}" in line for line in table_calls.define):
+            add(
+                f"# turntable registers: target (millideg) out int {tt.angle_register}, "
+                f"request out bool {tt.request_register}, in position in bool {tt.done_register}"
+            )
     add(f"set_tcp({_pose(g.tcp)})")
     add(payload(0.0, np.zeros(3)))
     for line in gripper.setup:
         add(line.format(**fill))
+    if use_table:
+        add(turn_call(table_calls, 0.0) + "  # table to 0 before any motion")
     add(f"movej({_list(report.home)}, a={_num(a_j)}, v={_num(v_j)})")
     add(gripper.open.format(**fill))
     for check, comp in zip(report.components, plan.components):
@@ -179,6 +333,9 @@ def urscript_program(
         # the part's centre in tool0 through the checked grasp (off-centre grasps included)
         part_cog = (tool_tcp @ np.linalg.inv(check.grasp(lib, "pick")))[:3, 3]
         for seg in check.segments:
+            if seg.kind == "turn":
+                add(turn_call(table_calls, seg.table[1]) + "  # turn")
+                continue
             add(_move(seg, a_j, v_j, a_l))
             if seg.step == "pick":
                 add(gripper.close.format(**fill))
@@ -187,6 +344,9 @@ def urscript_program(
                 add(gripper.release.format(**release))
                 add(payload(0.0, np.zeros(3)))
     for seg in report.final:
+        if seg.kind == "turn":
+            add(turn_call(table_calls, seg.table[1]) + "  # turn")
+            continue
         add(_move(seg, a_j, v_j, a_l))
     lines += ["  " + b for b in body]
     lines.append("end")
