@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import t2a
 from robot_plans import block_plan
@@ -280,3 +282,31 @@ def test_validator_stays_strict_about_blocks(old, new, problem):
     text = _HELPER_TEXT.replace(old, new, 1)
     problems = validate_urscript(text)
     assert any(problem in p for p in problems), problems
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.sampled_from(_HELPER_TEXT.splitlines()[1:-1]), max_size=20))
+def test_validator_balances_any_mix_of_lines(body):
+    """Shuffled helper lines pass exactly when every def/while is closed in order."""
+    text = "def a():\n" + "\n".join(body) + "\nend\n"
+    problems = validate_urscript(text)
+    defs = sum(line.strip().startswith("def ") for line in body)
+    depth, balanced, in_def = 0, defs <= 1, False
+    for line in body:
+        code = line.strip()
+        if code == "end":
+            depth -= 1
+            balanced &= depth >= 0
+            depth = max(depth, 0)
+            in_def = in_def and depth > 0
+        elif code.startswith(("def ", "while ")):
+            if code.startswith("def "):
+                balanced &= depth == 0  # helpers only at the top of the body
+                in_def = True
+            depth += 1
+        elif "target" in code:
+            balanced &= in_def  # the argument exists only inside the helper
+        elif code.startswith("t2a_turn_table("):
+            balanced &= defs == 1  # calls to the program's own helper only
+    balanced &= depth == 0
+    assert (problems == []) == balanced, (body, problems)
