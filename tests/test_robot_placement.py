@@ -30,7 +30,7 @@ def test_reachable_structure_stays_where_it_is():
 
 
 def test_search_brings_a_far_structure_into_reach():
-    cell = Cell(plate_size=(3.0, 3.0))
+    cell = Cell(plate_size=(3.0, 3.0), turntable=None)  # a fixed plate: no turn helps
     plan = block_plan(2, 1, 1, top_panels=False, at=(1.4, 1.0), cell=cell)
     assert not t2a.check_plan(plan).ok
     report = t2a.check_plan(plan, search_placement=True)

@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from t2a.errors import FeasibilityError
 from t2a.models import AssemblyPlan, Cell, Component, ComponentLibrary
-from t2a.robot.collision import CollisionScene, holding_transform, inside_corners
+from t2a.robot.collision import CollisionScene, holding_transform, inside_corners, table_turn
 from t2a.robot.gripper import (
     MAX_GRASP_SHIFT,
     MAX_GRASP_TILT,
@@ -40,6 +40,11 @@ from t2a.robot.report import STEPS, ComponentCheck, FeasibilityReport, Segment, 
 __all__ = ["check_plan"]
 
 _MAX_LINE_JUMP = 0.1  # rad between neighbouring IK points of a line (1 cm apart)
+
+
+def _wrap(angle: float) -> float:
+    """``angle`` (rad) wrapped into [-pi, pi)."""
+    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 class _Fail(Exception):
@@ -82,6 +87,9 @@ class _Checker:
         self.lever = np.array(
             [p.reach + tool, p.reach + tool, abs(p.a3) + wrist, wrist, p.d6 + tool, tool]
         )
+        #: the turntable's angle now (rad); the stops it may turn to
+        self.angle = 0.0
+        self.stops = (0.0,) if cell.turntable is None else tuple(cell.turntable.stops().tolist())
 
     # --- poses ------------------------------------------------------------
     def tcp_base(self, build_pose: np.ndarray) -> np.ndarray:
@@ -290,72 +298,165 @@ class _Checker:
     def component(
         self, i: int, comp: Component, q_prev: np.ndarray, picked: int
     ) -> tuple[ComponentCheck, np.ndarray]:
-        """Check one component: the centred grasp first, then off-centre ones for panels.
+        """Check one component at the turntable's stops, then with off-centre grasps.
 
-        When a panel's centred grasp collides at a place step (out-of-reach poses
-        are not retried: a few centimetres do not bring them in), the grasp point moves
-        off the centre of its outer face (`t2a.robot.gripper.grasp_shifts`, up
-        first on a vertical face) for each place yaw; a candidate whose place
-        poses are unreachable or collide standing still is skipped before its
-        motion is checked. The first candidate whose six steps all pass is kept.
+        The table's current angle comes first, then its other stops, smallest turn
+        first. At each angle a screen (`_screen`: IK at pre-place and place, and no
+        collision standing still there, for any quarter turn of the grasp) keeps
+        hopeless angles from the full check; the first angle whose full check
+        passes wins. When every angle fails with the centred grasp, a panel whose
+        centred grasp collides at a place step (out-of-reach poses are not retried:
+        a few centimetres do not bring them in) tries grasp points off the centre
+        of its outer face and tilted tools (`t2a.robot.gripper.grasp_candidates`,
+        up first on a vertical face), at each angle in the same order; a candidate
+        that fails the screen is skipped before its motion is checked.
         """
+        if (comp.kind == "structural") != (comp.s == 0):
+            raise FeasibilityError(
+                f"component {i} is a {comp.kind} picked from source S{comp.s}; cubes come "
+                f"from S0 and panels from S1. Fix the plan (t2a.plan_assembly sets this)."
+            )
+        if comp.approach[2] > 0.5:
+            return self._fail_all(
+                i,
+                comp,
+                "pre_place",
+                f"the approach {np.round(comp.approach, 3).tolist()} comes up from below; the "
+                "gripper places only from above or from the side (leave downward faces out)",
+                tcp=self.tcp_base(pose_to_matrix(comp.pose)),
+            ), q_prev
         self.scene.excuse(self.corners.get(i, ()))
-        result, q = self._attempt(i, comp, q_prev, picked, None, None)
-        if result.ok or comp.kind != "panel" or max(self.max_shift, self.max_tilt) <= 0:
-            return result, q
-        bad = result.failure()
-        if bad is None or bad.step not in ("pre_place", "place", "retreat") or not bad.reachable:
-            return result, q
-        rot = pose_to_matrix(comp.pose)[:3, :3]
-        to_robot = self.base[:3, 3] - np.asarray(comp.pose[:3], float)
+        angles = sorted(self.stops, key=lambda a: (abs(_wrap(a - self.angle)), -a))
+        first: ComponentCheck | None = None
+        retry: list[float] = []  # angles whose centred grasp collides at a place step
+        for angle in angles:
+            centred = [(np.zeros(2), np.zeros(2), k) for k in yaw_indices(comp.kind, self.lib)]
+            fail = self._screen(i, comp, picked, angle, centred, q_prev)
+            if fail is None:
+                result, q = self._attempt(i, comp, q_prev, picked, None, None, angle)
+                if result.ok:
+                    return result, q
+                bad = result.failure()
+            else:
+                result, bad = self._fail_from(i, comp, fail), None
+            first = first or result
+            if bad is None:
+                if fail is not None and fail.reachable:
+                    retry.append(angle)
+            elif bad.step in ("pre_place", "place", "retreat") and bad.reachable:
+                retry.append(angle)
+        assert first is not None
+        if comp.kind == "panel" and max(self.max_shift, self.max_tilt) > 0:
+            for angle in retry:
+                found = self._grasp_search(i, comp, q_prev, picked, angle)
+                if found is not None:
+                    return found
+        return self._at_every_stop(first, angles), q_prev
+
+    def _grasp_search(
+        self, i: int, comp: Component, q_prev: np.ndarray, picked: int, angle: float
+    ) -> tuple[ComponentCheck, np.ndarray] | None:
+        """The first off-centre or tilted grasp of a panel that passes at ``angle``, if any."""
+        pose = table_turn(angle) @ pose_to_matrix(comp.pose)
+        to_robot = self.base[:3, 3] - pose[:3, 3]
         to_robot[2] = 0.0
         norm = float(np.linalg.norm(to_robot))
         away = to_robot / norm if norm > 1e-9 else None
         tried = 0
-        for shift, tilt in grasp_candidates(self.lib, rot, self.max_shift, self.max_tilt, away):
+        for shift, tilt in grasp_candidates(
+            self.lib, pose[:3, :3], self.max_shift, self.max_tilt, away
+        ):
             for k in yaw_indices(comp.kind, self.lib):
                 if tried >= self.max_grasp_tries:
-                    return result, q
-                if not self._place_possible(i, comp, picked, shift, tilt, k):
+                    return None
+                if self._screen(i, comp, picked, angle, [(shift, tilt, k)], q_prev) is not None:
                     continue
                 tried += 1
-                alt, q_alt = self._attempt(i, comp, q_prev, picked, (shift, tilt), k)
+                alt, q_alt = self._attempt(i, comp, q_prev, picked, (shift, tilt), k, angle)
                 if alt.ok:
                     return alt, q_alt
-        return result, q
+        return None
+
+    def _at_every_stop(self, result: ComponentCheck, angles: list[float]) -> ComponentCheck:
+        """``result`` (at the first angle tried) saying that the other stops fail too."""
+        if len(angles) < 2:
+            return result
+        others = ", ".join(f"{math.degrees(a):.0f}" for a in angles[1:])
+        steps = tuple(
+            s.model_copy(
+                update={
+                    "reason": f"{s.reason} (turntable at "
+                    f"{math.degrees(angles[0]):.0f} deg; the stops at {others} deg fail too)"
+                }
+            )
+            if s.reason and not s.reason.startswith("not checked")
+            else s
+            for s in result.steps
+        )
+        return result.model_copy(update={"steps": steps})
 
     #: fraction of the panel side the grasp may move off centre (0 turns the search off)
     max_shift = MAX_GRASP_SHIFT
     #: largest tilt of the tool off a vertical panel's normal (rad; 0 keeps it square)
     max_tilt = MAX_GRASP_TILT
-    #: off-centre candidates whose motion is checked at most, per component
+    #: off-centre candidates whose motion is checked at most, per component and angle
     max_grasp_tries = 12
 
-    def _place_possible(
+    def _screen(
         self,
         i: int,
         comp: Component,
         picked: int,
-        shift: np.ndarray,
-        tilt: np.ndarray,
-        k: int,
-    ) -> bool:
-        """Whether the place and pre-place poses of a grasp have IK solutions free of collisions."""
-        target = pose_to_matrix(comp.pose)
-        g = grasp_offset(comp.kind, self.lib, k, shift, tilt)
+        angle: float,
+        grasps: list[tuple[np.ndarray, np.ndarray, int]],
+        q_ref: np.ndarray,
+    ) -> _Fail | None:
+        """Why no grasp of ``grasps`` can be at pre-place and place at ``angle``; None if one can.
+
+        Each grasp is ``(shift, tilt, quarter turn)`` (`t2a.robot.gripper.grasp_offset`);
+        it passes when both poses have an IK solution within the limits that stands
+        free of collisions with the structure turned to ``angle``. A collision is
+        named for the solution closest to ``q_ref`` (joints, rad).
+        """
+        target = table_turn(angle) @ pose_to_matrix(comp.pose)
         back = np.eye(4)
-        back[:3, 3] = -comp.approach * self.cell.safe_height
-        hold = ("panel", holding_transform(comp.kind, self.lib, k, shift, tilt))
-        self.scene.set_state(
-            placed=i, holding=hold, source_parts=(True, False), stack_picked=picked + 1
-        )
+        back[:3, 3] = -(target[:3, :3] @ self._approach_local(comp)) * self.cell.safe_height
         home = np.asarray(self.cell.home_q, float)
-        for t in (self.tcp_base(back @ target @ g), self.tcp_base(target @ g)):
-            sols = [q for q in self.arm.ik_all(t @ self.tcp_inv)]
-            sols = [self.arm._into_limits(q, home) for q in sols]
-            if not any(q is not None and not self.scene.collisions(q) for q in sols):
-                return False
-        return True
+        first: _Fail | None = None
+        for shift, tilt, k in grasps:
+            g = grasp_offset(comp.kind, self.lib, k, shift, tilt)
+            hold = (comp.kind, holding_transform(comp.kind, self.lib, k, shift, tilt))
+            self.scene.set_state(
+                placed=i,
+                holding=hold,
+                source_parts=(True, False),
+                stack_picked=picked + 1,
+                table=angle,
+            )
+            poses: tuple[tuple[Step, np.ndarray], ...] = (
+                ("pre_place", self.tcp_base(back @ target @ g)),
+                ("place", self.tcp_base(target @ g)),
+            )
+            for step, t in poses:
+                found = [self.arm._into_limits(q, home) for q in self.arm.ik_all(t @ self.tcp_inv)]
+                sols = [q for q in found if q is not None]
+                if not sols:
+                    first = first or _Fail(step, self._unreachable(t), t, reachable=False)
+                    break
+                sols.sort(key=lambda q: float(np.abs(q - q_ref) @ self.lever))
+                hits = [self.scene.collisions(q) for q in sols]
+                if all(hits):  # named for the solution the arm would take, the closest
+                    first = first or _Fail(
+                        step, f"collision standing at {step.replace('_', '-')}: {hits[0][0]}", t
+                    )
+                    break
+            else:
+                return None
+        return first
+
+    def _approach_local(self, comp: Component) -> np.ndarray:
+        """The component's approach direction in its own frame (it turns with the table)."""
+        return pose_to_matrix(comp.pose)[:3, :3].T @ np.asarray(comp.approach, float)
 
     def _attempt(
         self,
@@ -365,12 +466,16 @@ class _Checker:
         picked: int,
         grasp: tuple[np.ndarray, np.ndarray] | None,
         yaw_place: int | None,
+        angle: float,
     ) -> tuple[ComponentCheck, np.ndarray]:
         """Pick and place with one grasp: centred (``grasp`` None, any yaw) or another.
 
         ``grasp`` is ``(shift (m), tilt (rad))`` in the component frame at the
         target, at place yaw ``yaw_place``; the pick grips the same point of the
-        part the same way.
+        part the same way. The pick runs with the turntable where it is
+        (``self.angle``); when ``angle`` differs the table turns after the lift,
+        the arm holding the part still above the source, and the place runs with
+        the structure turned to ``angle``.
         """
         lib, cell = self.lib, self.cell
         zero = np.zeros(2)
@@ -391,30 +496,17 @@ class _Checker:
         def place_grasp(k: int) -> np.ndarray:
             return grasp_offset(comp.kind, lib, k, place_shift, place_tilt)
 
-        if (comp.kind == "structural") != (comp.s == 0):
-            raise FeasibilityError(
-                f"component {i} is a {comp.kind} picked from source S{comp.s}; cubes come "
-                f"from S0 and panels from S1. Fix the plan (t2a.plan_assembly sets this)."
-            )
         source = pose_to_matrix(cell.s0_pose if comp.s == 0 else cell.s1_pose)
         if comp.s == 1:
             if picked >= cell.s1_count:
                 return self._fail_all(i, comp, "above_pick", "the S1 panel stack is empty"), q_prev
             source[2, 3] -= picked * lib.panel_thickness
-        target = pose_to_matrix(comp.pose)
-        if comp.approach[2] > 0.5:
-            return self._fail_all(
-                i,
-                comp,
-                "pre_place",
-                f"the approach {np.round(comp.approach, 3).tolist()} comes up from below; the "
-                "gripper places only from above or from the side (leave downward faces out)",
-                tcp=self.tcp_base(target),
-            ), q_prev
+        turn = table_turn(angle)
+        target = turn @ pose_to_matrix(comp.pose)
         up = np.eye(4)
         up[2, 3] = cell.safe_height
         back = np.eye(4)
-        back[:3, 3] = -comp.approach * cell.safe_height
+        back[:3, 3] = -(turn[:3, :3] @ comp.approach) * cell.safe_height
         yaws = yaw_indices(comp.kind, lib)
         place_yaws = yaws if yaw_place is None else (yaw_place,)
         steps: list[StepCheck] = []
@@ -435,7 +527,13 @@ class _Checker:
                     "structural" if comp.s == 0 else "panel",
                     np.linalg.inv(pick_grasp(k)),
                 )
-                self.scene.set_state(placed=i, holding=None, source_parts=True, stack_picked=picked)
+                self.scene.set_state(
+                    placed=i,
+                    holding=None,
+                    source_parts=True,
+                    stack_picked=picked,
+                    table=self.angle,
+                )
                 t_prev = self.arm.fk(q_prev) @ self.tcp
                 into, q_above = self.transit(
                     q_prev, t_prev, q_above, t_above, "above_pick", i, False, self.tops[i]
@@ -447,6 +545,7 @@ class _Checker:
                     holding=hold,
                     source_parts=(comp.s != 0, comp.s != 1),
                     stack_picked=picked + (comp.s == 1),
+                    table=self.angle,
                 )
                 self.collide_path(down[::-1], "lift", dense=False, tcp=t_above)
                 chosen = (k, t_above, t_pick, q_above, down, length, speed, hold, into)
@@ -467,13 +566,38 @@ class _Checker:
             self._ok("pick", t_pick, down[-1]),
             self._ok("lift", t_above, q_above),
         ]
+        src_parts = (comp.s != 0, comp.s != 1)
+        after = picked + (comp.s == 1)
+        if angle != self.angle:
+            assert cell.turntable is not None
+            hits = self.scene.turn_collisions(q_above, self.angle, angle, self.resolution)
+            if hits:
+                fail = _Fail(
+                    "pre_place",
+                    f"the turntable's turn from {math.degrees(self.angle):.0f} to "
+                    f"{math.degrees(angle):.0f} deg sweeps the structure into the arm "
+                    f"waiting above the source: {hits[0]}",
+                    t_above,
+                )
+                return self._fail_from(i, comp, fail), q_prev
+            segments.append(
+                Segment(
+                    kind="turn",
+                    step="pre_place",
+                    component=i,
+                    holding=True,
+                    path=np.array([q_above, q_above]),
+                    tcp_start=matrix_to_pose(t_above),
+                    tcp_end=matrix_to_pose(t_above),
+                    duration=cell.turntable.turn_duration(self.angle, angle),
+                    table=(self.angle, angle),
+                )
+            )
 
         # place
         place_tries = self._tries(place_grasp, place_yaws, target, back, q_above)
         first_fail = None
         placed = None
-        src_parts = (comp.s != 0, comp.s != 1)
-        after = picked + (comp.s == 1)
         for _cost, k, t_pre, t_place, q_pre in place_tries:
             if q_pre is None:
                 first_fail = first_fail or _Fail(
@@ -482,15 +606,21 @@ class _Checker:
                 continue
             try:
                 self.scene.set_state(
-                    placed=i, holding=hold, source_parts=src_parts, stack_picked=after
+                    placed=i, holding=hold, source_parts=src_parts, stack_picked=after, table=angle
                 )
+                if self.scene.collisions(q_pre):  # standing at pre-place: no path can help
+                    raise _Fail("pre_place", f"collision: {self.scene.collisions(q_pre)[0]}", t_pre)
                 over, q_pre = self.transit(
                     q_above, t_above, q_pre, t_pre, "pre_place", i, True, self.tops[i]
                 )
                 approach, length2, speed2 = self.line(q_pre, t_pre, t_place, "place")
                 self.collide_path(approach, "place", dense=False, tcp=t_place)
                 self.scene.set_state(
-                    placed=i + 1, holding=None, source_parts=src_parts, stack_picked=after
+                    placed=i + 1,
+                    holding=None,
+                    source_parts=src_parts,
+                    stack_picked=after,
+                    table=angle,
                 )
                 self.collide_path(approach[::-1], "retreat", dense=False, tcp=t_pre)
                 placed = (k, t_pre, t_place, q_pre, approach, length2, speed2, over)
@@ -510,6 +640,7 @@ class _Checker:
                 grasp_yaw=(k_pick, 0 if yaw_place is None else yaw_place),
                 grasp_shift=(float(place_shift[0]), float(place_shift[1])),
                 grasp_tilt=(float(place_tilt[0]), float(place_tilt[1])),
+                table_angle=angle,
             ), q_prev
         k_place, t_pre, t_place, q_pre, approach, length2, speed2, over = placed
         segments += [
@@ -534,6 +665,7 @@ class _Checker:
             grasp_shift=(float(place_shift[0]), float(place_shift[1])),
             grasp_tilt=(float(place_tilt[0]), float(place_tilt[1])),
             cycle_time=cycle,
+            table_angle=angle,
         ), q_pre
 
     gripper_time = 0.5
@@ -602,6 +734,7 @@ class _Checker:
             length=length,
             speed=speed,
             duration=duration,
+            table=(self.scene.table_angle, self.scene.table_angle),
         )
 
     @staticmethod
@@ -736,6 +869,8 @@ def check_plan(
     comps = []
     for i, comp in enumerate(plan.components):
         result, q = checker.component(i, comp, q, picked)
+        if result.ok:
+            checker.angle = result.table_angle
         # a failing component is skipped by forced programs: the stack keeps its panel
         picked += comp.s == 1 and result.ok
         comps.append(result)
@@ -743,7 +878,11 @@ def check_plan(
     final_ok, final_reason = True, ""
     if not np.allclose(q, home):
         checker.scene.set_state(
-            placed=len(plan.components), holding=None, source_parts=True, stack_picked=picked
+            placed=len(plan.components),
+            holding=None,
+            source_parts=True,
+            stack_picked=picked,
+            table=checker.angle,
         )
         start = arm.fk(q) @ checker.tcp
         end = arm.fk(home) @ checker.tcp

@@ -31,7 +31,7 @@ from t2a.models import Cell, Component, ComponentLibrary
 from t2a.robot.gripper import grasp_offset, gripper_shape, held_size
 from t2a.robot.kinematics import URArm, pose_to_matrix
 
-__all__ = ["CollisionScene", "Contact", "inside_corners"]
+__all__ = ["CollisionScene", "Contact", "inside_corners", "table_turn"]
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,26 @@ class Contact:
 
     def __str__(self) -> str:
         return f"{self.robot} hits {self.obstacle}"
+
+
+def table_turn(angle: float) -> np.ndarray:
+    """The turntable's turn by ``angle`` (rad) about the build z axis (4x4).
+
+    A point of the structure at ``p`` in the build frame is at ``table_turn(angle) @ p``
+    in the cell frame.
+    """
+    c, s = math.cos(angle), math.sin(angle)
+    out = np.eye(4)
+    out[:2, :2] = [[c, -s], [s, c]]
+    return out
+
+
+def _half_extents(geom: coal.CollisionGeometry) -> np.ndarray:
+    """Half extents (m) of a box, or of the box around a z-axis cylinder, in its own frame."""
+    if isinstance(geom, coal.Cylinder):
+        r = float(geom.radius)
+        return np.array([r, r, float(geom.halfLength)])
+    return np.asarray(geom.halfSide, float)
 
 
 def _spheres(obj: pin.GeometryObject) -> tuple[np.ndarray, np.ndarray]:
@@ -109,21 +129,28 @@ class CollisionScene:
             for kind in ("structural", "panel")
         }
         # environment
-        w, d = cell.plate_size
         t = cell.plate_thickness
         plate = np.eye(4)
         plate[2, 3] = -t / 2 - margin
-        self._plate = self._env("plate", plate, np.array([w, d, t]))
+        if cell.turntable is None:
+            w, d = cell.plate_size
+            self._plate = self._env("plate", plate, np.array([w, d, t]))
+        else:  # the turntable's round top, the same at every angle
+            disc = coal.Cylinder(cell.turntable.radius, t)
+            self._plate = int(
+                self.geom_model.addGeometryObject(
+                    pin.GeometryObject("plate", 0, 0, pin.SE3(self.world_build @ plate), disc)
+                )
+            )
         self._source: dict[int, tuple[int, int]] = {}
         self._build_sources()
+        self._component_poses = [pose_to_matrix(c.pose) for c in components]
+        self._component_half = [(held_size(c.kind, library) - 2 * margin) / 2 for c in components]
         self._components = [
-            self._env(
-                f"component {i} ({c.kind})",
-                pose_to_matrix(c.pose),
-                held_size(c.kind, library) - 2 * margin,
-            )
-            for i, c in enumerate(components)
+            self._env(f"component {i} ({c.kind})", pose, held_size(c.kind, library) - 2 * margin)
+            for i, (c, pose) in enumerate(zip(components, self._component_poses))
         ]
+        self.table_angle = 0.0
         robot = self._robot_objects()
         env = [self._plate, *[i for pair in self._source.values() for i in pair]]
         env += self._components
@@ -215,6 +242,7 @@ class CollisionScene:
         holding: tuple[str, np.ndarray] | None,
         source_parts: bool | tuple[bool, bool],
         stack_picked: int,
+        table: float = 0.0,
     ) -> None:
         """Choose what takes part in the next checks.
 
@@ -223,8 +251,10 @@ class CollisionScene:
             holding: ``(kind, T_tcp_part)`` of the part in the gripper, or ``None``.
             source_parts: whether the parts waiting at S0 and S1 are there.
             stack_picked: panels already taken from S1 (the stack is that much lower).
+            table: the turntable angle (rad): the structure stands turned by it.
         """
         gm = self.geom_model
+        self._set_table(table)
         comps = np.array(self._components, dtype=int)
         self._active[comps] = False
         self._active[comps[:placed]] = True
@@ -251,6 +281,66 @@ class CollisionScene:
             self._active[top_id] = False
         self._refresh()
 
+    def _set_table(self, angle: float) -> None:
+        """Stand the structure's components turned by ``angle`` (rad); `_refresh` after."""
+        if angle == self.table_angle:
+            return
+        turn = self.world_build @ table_turn(angle)
+        objects = self.geom_model.geometryObjects
+        for idx, pose in zip(self._components, self._component_poses):
+            objects[idx].placement = pin.SE3(turn @ pose)
+        self.table_angle = angle
+
+    def turn_collisions(
+        self, q: np.ndarray, start: float, end: float, resolution: float
+    ) -> list[Contact]:
+        """Contacts while the turntable turns from ``start`` to ``end`` (rad), the arm at ``q``.
+
+        The components in place sweep a cylinder about the table axis; when no
+        sphere of the arm, gripper or held part comes into it the turn is free.
+        Otherwise the turn is sampled so that no point of the structure moves
+        more than ``resolution`` (m) between samples, and each sample is checked.
+        Leaves the scene at ``end``.
+        """
+        placed = [k for k, idx in enumerate(self._components) if self._active[idx]]
+        if not placed or start == end:
+            self._set_table(end)
+            self._refresh()
+            return []
+        poses = np.array([self._component_poses[k] for k in placed])
+        half = np.array([self._component_half[k] for k in placed])
+        ext = np.einsum("nij,nj->ni", np.abs(poses[:, :3, :3]), half)  # AABB half sizes
+        centre = poses[:, :3, 3]
+        radius = float(
+            (np.hypot(centre[:, 0], centre[:, 1]) + np.hypot(ext[:, 0], ext[:, 1])).max()
+        )
+        z_lo, z_hi = (
+            float((centre[:, 2] - ext[:, 2]).min()),
+            float((centre[:, 2] + ext[:, 2]).max()),
+        )
+        to_build = np.linalg.inv(self.world_build)
+        spheres = self._sphere_centres(np.asarray(q, float)) @ to_build[:3, :3].T + to_build[:3, 3]
+        r = self._sphere_radius
+        outside = (
+            (np.hypot(spheres[:, 0], spheres[:, 1]) - r > radius)
+            | (spheres[:, 2] - r > z_hi)
+            | (spheres[:, 2] + r < z_lo)
+        )
+        if outside.all():
+            self._set_table(end)
+            self._refresh()
+            return []
+        n = max(2, math.ceil(abs(end - start) * radius / resolution) + 1)
+        for angle in np.linspace(start, end, n):
+            self._set_table(float(angle))
+            self._refresh()
+            hits = self.collisions(q)
+            if hits:
+                self._set_table(end)
+                self._refresh()
+                return hits
+        return []
+
     def excuse(self, components: Sequence[int]) -> None:
         """Let the held part overlap these placed components (indices in build order).
 
@@ -273,7 +363,7 @@ class CollisionScene:
         lo, hi = [], []
         for e in env:
             m = self.geom_data.oMg[int(e)]
-            half = np.abs(m.rotation) @ gm.geometryObjects[int(e)].geometry.halfSide
+            half = np.abs(m.rotation) @ _half_extents(gm.geometryObjects[int(e)].geometry)
             lo.append(m.translation - half)
             hi.append(m.translation + half)
         self._env_lo = np.array(lo).reshape(-1, 3)
@@ -436,12 +526,6 @@ class CollisionScene:
     def collisions(self, q: np.ndarray, *, first: bool = True) -> list[Contact]:
         """Colliding pairs at joint values ``q`` (rad); only the first when ``first``."""
         return self.probe(q, first=first)[1]
-
-    def held_pose_build(self, q: np.ndarray, holding: tuple[str, np.ndarray]) -> np.ndarray:
-        """The held part's frame in the build frame at joint values ``q`` (4x4)."""
-        tool = self.arm.fk(q)
-        base = pose_to_matrix(self.cell.base_pose)
-        return base @ tool @ self.tool_tcp @ holding[1]
 
 
 def holding_transform(
