@@ -11,9 +11,20 @@ symmetry), then fixed in place as a static body (magnets), so placed parts stay
 out of the dynamic solve. Contacts deeper than ``contact_tolerance`` between
 the robot or the held part and anything else are reported as unplanned.
 
+With a turntable (``cell.turntable``) the plate is its round top, a static
+disc of the table's radius. During a ``"turn"`` segment the arm stands still
+(its joints held) while the table turns from ``table[0]`` to ``table[1]`` along
+its speed profile (`t2a.robot.report.turn_angles`), one angle per time step:
+the disc and every placed part (static bodies) are moved to their build-frame
+poses turned by the angle about the build z axis; the arm, the held part and
+everything they touch are checked for contact as in any other motion. A part's
+target is its build pose turned by its ``ComponentCheck.table_angle``.
+
 At the end the structure is made dynamic, neighbouring parts joined by fixed
 constraints as strong as the magnets, and left to settle under gravity; each
-part's displacement is reported. Frames can be rendered (TinyRenderer) to PNGs
+part's displacement is reported, with its final position in the cell frame
+(``details["final_positions"]``) against its build pose turned by the table's
+final angle (``stats["max_final_error"]``). Frames can be rendered (TinyRenderer) to PNGs
 or a GIF.
 """
 
@@ -33,7 +44,7 @@ from scipy.spatial.transform import Rotation
 from t2a.errors import ExecutionError
 from t2a.executors.report import ComponentResult, ExecutionReport
 from t2a.models import AssemblyPlan, Cell, ComponentLibrary
-from t2a.robot.collision import inside_corners
+from t2a.robot.collision import inside_corners, table_turn
 from t2a.robot.gripper import gripper_shape, held_size
 from t2a.robot.kinematics import pose_to_matrix
 from t2a.robot.report import FeasibilityReport
@@ -130,9 +141,22 @@ class _World:
         self.joints = [names[n] for n in JOINT_NAMES]
         self.tcp_link = names["link:tcp"]
         self.robot_links = list(range(-1, p.getNumJoints(self.robot)))
-        w, d = cell.plate_size
         t = cell.plate_thickness
-        self.plate = self.static_box([0, 0, -t / 2], np.eye(3), [w, d, t], (0.8, 0.8, 0.75, 1))
+        plate_rgba = (0.8, 0.8, 0.75, 1)
+        if cell.turntable is None:
+            w, d = cell.plate_size
+            self.plate = self.static_box([0, 0, -t / 2], np.eye(3), [w, d, t], plate_rgba)
+        else:
+            r = cell.turntable.radius
+            col = p.createCollisionShape(p.GEOM_CYLINDER, radius=r, height=t)
+            vis = p.createVisualShape(p.GEOM_CYLINDER, radius=r, length=t, rgbaColor=plate_rgba)
+            self.plate = p.createMultiBody(0, col, vis, basePosition=[0, 0, -t / 2])
+        #: the turntable's angle now (rad)
+        self.angle = 0.0
+        # placed parts turning with the table: bodies and their build-frame poses
+        self._turning: list[int] = []
+        self._build_pos: list[np.ndarray] = []
+        self._build_quat: list[np.ndarray] = []
         lib = self.lib
         s0 = pose_to_matrix(cell.s0_pose)
         top = float(s0[2, 3]) - lib.cube_edge / 2
@@ -219,6 +243,34 @@ class _World:
         pos, quat = self.p.getBasePositionAndOrientation(body)
         return _matrix(pos, quat)
 
+    def fix_on_table(self, body: int, pose: np.ndarray) -> None:
+        """Let a static part at ``pose`` (cell frame, now) turn with the table."""
+        build = table_turn(-self.angle) @ pose
+        self._turning.append(body)
+        self._build_pos.append(build[:3, 3])
+        self._build_quat.append(Rotation.from_matrix(build[:3, :3]).as_quat())
+
+    def turn_table(self, angle: float) -> None:
+        """Stand the plate and every placed part turned by ``angle`` (rad) about build z."""
+        if angle == self.angle:
+            return
+        self.angle = float(angle)
+        turn = Rotation.from_euler("z", self.angle)
+        reset = self._raw.resetBasePositionAndOrientation
+        cid = self._cid
+        reset(
+            self.plate,
+            [0.0, 0.0, -self.cell.plate_thickness / 2],
+            turn.as_quat(),
+            physicsClientId=cid,
+        )
+        if not self._turning:
+            return
+        pos = np.asarray(self._build_pos) @ turn.as_matrix().T
+        quat = (turn * Rotation.from_quat(np.asarray(self._build_quat))).as_quat()
+        for body, xyz, xyzw in zip(self._turning, pos.tolist(), quat.tolist()):
+            reset(body, xyz, xyzw, physicsClientId=cid)
+
     def ignore_robot(self, body: int) -> None:
         for link in self.robot_links:
             self.p.setCollisionFilterPair(self.robot, body, link, -1, 0)
@@ -265,11 +317,25 @@ def simulate(
     Returns:
         An `ExecutionReport` with per-component placement errors, unplanned contacts
         and settling displacement; ``stats`` has ``sim_time`` (s), ``wall_time`` (s),
-        ``real_time_factor``, ``max_position_error`` (m) and ``max_settled`` (m).
+        ``real_time_factor``, ``max_position_error`` (m), ``max_settled`` (m),
+        ``table_angle`` (the turntable's final angle, rad) and ``max_final_error`` (m,
+        the largest distance of a part at the end from its build pose turned by that
+        angle); ``details`` has ``final_positions`` (component index -> x, y, z in the
+        cell frame, m, after settling) and ``final_errors`` (index -> m).
+
+    Raises:
+        ExecutionError: the report turns the table and ``cell`` has no turntable.
     """
     cell = cell or plan.cell
     lib = plan.library
-    tl = report.timeline(dt)
+    if cell.turntable is None and any(s.kind == "turn" for s in report.segments()):
+        raise ExecutionError(
+            "the report turns the turntable but the cell has none: simulate it in the cell "
+            "it was checked in (plan.cell), or check the plan again in this cell"
+        )
+    tl = report.timeline(dt, cell.turntable)
+    table = tl.table if tl.table is not None else np.zeros(len(tl.t))
+    checks = {c.index: c for c in report.components}
     qd = np.zeros_like(tl.q)
     if len(tl.t) > 1:
         step = np.maximum(np.diff(tl.t), 1e-9)[:, None]
@@ -309,6 +375,7 @@ def simulate(
                         if j in placed:
                             p.setCollisionFilterPair(held_body, placed[j], -1, -1, 0)
                     results[comp_i] = {"contacts": set()}
+                world.turn_table(float(table[i]))
                 world.set_arm(tl.q[i], qd[i])
                 world.step()
                 _contacts(world, held_body, placed, comp_i, contact_tolerance, results)
@@ -341,19 +408,19 @@ def simulate(
                         for _ in range(gripper_steps // 2):
                             p.stepSimulation()
                         got = world.body_pose(held_body)
-                        target = pose_to_matrix(comp.pose)
+                        target = table_turn(checks[ci].table_angle) @ pose_to_matrix(comp.pose)
                         results[ci]["position_error"] = float(
                             np.linalg.norm(got[:3, 3] - target[:3, 3])
                         )
                         results[ci]["angle_error"] = _angle_error(
                             target, got, quarters or comp.kind == "structural"
                         )
-                        results[ci]["released"] = got
                         if constraint is not None:
                             p.removeConstraint(constraint)
                             constraint = None
                         p.removeBody(held_body)
                         placed[ci] = world.part(comp.kind, got, 0.0, static=True)
+                        world.fix_on_table(placed[ci], got)
                         held_body, held = None, None
                         continue
                     for _ in range(gripper_steps if kind == "close" else 0):
@@ -361,7 +428,9 @@ def simulate(
                         p.stepSimulation()
             sim_time = float(tl.t[-1]) + report.gripper_time * len(tl.events)
             wall = time.perf_counter() - wall0
-            settled, n_settle_steps = _settle(world, plan, results, placed, settle, dt)
+            final_angle = world.angle
+            now = {ci: world.body_pose(body) for ci, body in placed.items()}
+            settled, final_pos, n_settle_steps = _settle(world, plan, now, placed, settle, dt)
             if frames is not None or gif is not None:
                 images.append(_frame(p, image_size))
         finally:
@@ -385,6 +454,13 @@ def simulate(
                 settled_displacement=settled.get(check.index, 0.0),
             )
         )
+    final_turn = table_turn(final_angle)
+    final_errors = {
+        i: float(
+            np.linalg.norm(pos - (final_turn @ pose_to_matrix(plan.components[i].pose))[:3, 3])
+        )
+        for i, pos in final_pos.items()
+    }
     errors = [c.position_error for c in comps if c.placed or c.position_error]
     ok = all(c.placed and not c.contacts for c in comps)
     stats = {
@@ -394,6 +470,8 @@ def simulate(
         "max_position_error": max(errors, default=0.0),
         "max_angle_error": max((c.angle_error for c in comps), default=0.0),
         "max_settled": max((c.settled_displacement for c in comps), default=0.0),
+        "max_final_error": max(final_errors.values(), default=0.0),
+        "table_angle": final_angle,
         "steps": float(len(tl.t)),
         "settle_steps": float(n_settle_steps),
     }
@@ -409,6 +487,10 @@ def simulate(
         components=tuple(comps),
         stats=stats,
         files=tuple(frame_files),
+        details={
+            "final_positions": {i: pos.tolist() for i, pos in sorted(final_pos.items())},
+            "final_errors": final_errors,
+        },
     )
 
 
@@ -443,18 +525,25 @@ def _contacts(
 def _settle(
     world: _World,
     plan: AssemblyPlan,
-    results: dict[int, dict[str, Any]],
+    now: dict[int, np.ndarray],
     placed: dict[int, int],
     seconds: float,
     dt: float,
-) -> tuple[dict[int, float], int]:
-    """Make the placed structure dynamic, join neighbours, let it settle; displacements."""
-    if seconds <= 0:
-        return {}, 0
+) -> tuple[dict[int, float], dict[int, np.ndarray], int]:
+    """Make the placed structure dynamic, join neighbours, let it settle.
+
+    Args:
+        now: each placed part's pose (4x4, cell frame) at the end of the build, the
+            table at its final angle.
+
+    Returns:
+        Each part's displacement while settling (m), its final position (cell frame, m)
+        and the number of steps.
+    """
+    done = sorted(now)
+    if seconds <= 0 or not done:
+        return {}, {i: now[i][:3, 3].copy() for i in done}, 0
     p, lib = world.p, plan.library
-    done = [i for i in sorted(results) if "released" in results[i]]
-    if not done:
-        return {}, 0
     p.removeBody(world.robot)
     for body in placed.values():
         p.removeBody(body)
@@ -463,7 +552,7 @@ def _settle(
     for i in done:
         comp = plan.components[i]
         mass = lib.cube_mass if comp.kind == "structural" else lib.panel_mass
-        bodies[i] = world.part(comp.kind, results[i]["released"], mass)
+        bodies[i] = world.part(comp.kind, now[i], mass)
     for a, b in _neighbours(plan, done, lib):
         ta, tb = world.body_pose(bodies[a]), world.body_pose(bodies[b])
         rel = np.linalg.inv(ta) @ tb
@@ -483,9 +572,8 @@ def _settle(
     steps = max(round(seconds / dt), 1)
     for _ in range(steps):
         p.stepSimulation()
-    return {
-        i: float(np.linalg.norm(world.body_pose(bodies[i])[:3, 3] - start[i])) for i in done
-    }, steps
+    final = {i: world.body_pose(bodies[i])[:3, 3].copy() for i in done}
+    return {i: float(np.linalg.norm(final[i] - start[i])) for i in done}, final, steps
 
 
 def _neighbours(

@@ -23,7 +23,7 @@ import numpy as np
 from pydantic import Field
 
 from t2a.errors import FeasibilityError
-from t2a.models import ComponentLibrary
+from t2a.models import ComponentLibrary, Turntable
 from t2a.models._base import Array, T2AModel
 from t2a.robot.motion import MotionLimits, sample_line, sample_transit
 
@@ -35,6 +35,7 @@ __all__ = [
     "Step",
     "StepCheck",
     "Timeline",
+    "turn_angles",
 ]
 
 Step = Literal["above_pick", "pick", "lift", "pre_place", "place", "retreat", "home"]
@@ -171,6 +172,7 @@ class Timeline:
         events: ``(sample index, "close" | "open", component)`` gripper actions,
             each taking ``gripper_time`` at that sample.
         segment: (n,) index of the segment each sample belongs to.
+        table: (n,) the turntable's angle (rad); it changes only during turn segments.
     """
 
     t: np.ndarray
@@ -179,6 +181,43 @@ class Timeline:
     holding: np.ndarray
     events: tuple[tuple[int, str, int], ...]
     segment: np.ndarray
+    table: np.ndarray | None = None
+
+
+def turn_angles(
+    start: float,
+    end: float,
+    t: np.ndarray,
+    duration: float,
+    turntable: Turntable | None = None,
+) -> np.ndarray:
+    """The turntable's angle (rad) at times ``t`` (s) of a turn from ``start`` to ``end``.
+
+    With ``turntable`` the angle follows its trapezoidal speed profile (top
+    ``speed``, ``acceleration``; `Turntable.turn_duration`) and then stands still
+    while it settles; without one it eases in and out (a cosine) over ``duration``.
+    """
+    t = np.asarray(t, float)
+    delta = end - start
+    if abs(delta) < 1e-12:
+        return np.full(t.shape, float(end))
+    if turntable is None:
+        u = np.clip(t / max(duration, 1e-12), 0.0, 1.0)
+        return start + delta * (1.0 - np.cos(np.pi * u)) / 2.0
+    dist, a = abs(delta), turntable.acceleration
+    v = min(turntable.speed, float(np.sqrt(dist * a)))
+    ramp, moving = v / a, dist / v + v / a
+    tt = np.clip(t, 0.0, moving)
+    s = np.where(
+        tt < ramp,
+        0.5 * a * tt**2,
+        np.where(
+            tt < moving - ramp,
+            0.5 * a * ramp**2 + v * (tt - ramp),
+            dist - 0.5 * a * (moving - tt) ** 2,
+        ),
+    )
+    return start + np.sign(delta) * np.clip(s, 0.0, dist)
 
 
 class FeasibilityReport(T2AModel):
@@ -241,15 +280,24 @@ class FeasibilityReport(T2AModel):
             yield from c.segments
         yield from self.final
 
-    def timeline(self, dt: float = 0.008) -> Timeline:
-        """Sample the whole checked motion every ``dt`` seconds (Ruckig, as planned)."""
-        ts, qs, comp, hold, seg = [], [], [], [], []
+    def timeline(self, dt: float = 0.008, turntable: Turntable | None = None) -> Timeline:
+        """Sample the whole checked motion every ``dt`` seconds (Ruckig, as planned).
+
+        A turn segment is sampled over its ``duration`` with the arm standing
+        still; the table's angle follows `turn_angles`, with ``turntable``'s speed
+        profile when given (pass the cell's table).
+        """
+        ts, qs, comp, hold, seg, table = [], [], [], [], [], []
         events: list[tuple[int, str, int]] = []
         t0 = 0.0
         n = 0
         for k, s in enumerate(self.segments()):
             if s.kind == "transit":
                 t, q = sample_transit(s.path[0], s.path[-1], self.limits, dt)
+            elif s.kind == "turn":
+                steps = max(int(np.ceil(s.duration / dt)), 1)
+                t = np.linspace(0.0, s.duration, steps + 1)
+                q = np.repeat(s.path[:1], len(t), axis=0)
             else:
                 lim = self.limits.model_copy(update={"linear_speed": s.speed or 1e-3})
                 t, q = sample_line(s.path, s.length, lim, dt)
@@ -258,6 +306,10 @@ class FeasibilityReport(T2AModel):
             comp.append(np.full(len(t), s.component))
             hold.append(np.full(len(t), s.holding))
             seg.append(np.full(len(t), k))
+            if s.kind == "turn":
+                table.append(turn_angles(*s.table, t, s.duration, turntable))
+            else:
+                table.append(np.full(len(t), s.table[1]))
             n += len(t)
             t0 += float(t[-1])
             if s.step == "pick":
@@ -268,7 +320,9 @@ class FeasibilityReport(T2AModel):
                 t0 += self.gripper_time
         if not ts:
             z = np.zeros(1)
-            return Timeline(z, self.home.reshape(1, 6), -np.ones(1, int), z.astype(bool), (), z)
+            return Timeline(
+                z, self.home.reshape(1, 6), -np.ones(1, int), z.astype(bool), (), z, z.copy()
+            )
         return Timeline(
             np.concatenate(ts),
             np.concatenate(qs),
@@ -276,4 +330,5 @@ class FeasibilityReport(T2AModel):
             np.concatenate(hold).astype(bool),
             tuple(events),
             np.concatenate(seg).astype(int),
+            np.concatenate(table),
         )
