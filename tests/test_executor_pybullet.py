@@ -134,10 +134,10 @@ def test_a_fixed_plate_holds_parts_beyond_the_turntable_radius():
     (c,) = sim.components
     assert c.position_error < 0.005 and c.settled_displacement < 0.005
     assert sim.stats["table_angle"] == 0.0 and sim.stats["max_final_error"] < 0.005
-    # on the turntable's round top the same cube stands beyond the edge and falls off
+    # on the turntable's round top the same cube would stand beyond the edge: refused
     on_disc = block_plan(1, 1, 1, top_panels=False, at=(0.5, 0.5))
-    fell = simulate(on_disc, t2a.check_plan(on_disc), settle=0.5)
-    assert fell.components[0].settled_displacement > 0.1
+    ((_, step),) = t2a.check_plan(on_disc).failures()
+    assert "stands off the plate" in step.reason
 
 
 def test_a_turning_report_needs_a_cell_with_a_turntable(turned):

@@ -14,7 +14,7 @@ from robot_plans import block_plan
 from t2a.executors import GripperCalls, TurntableCalls, urscript_program, validate_urscript
 from t2a.executors.urscript import turntable_script
 from t2a.executors.validate import check_urscript
-from t2a.models import Turntable
+from t2a.models import Cell, Turntable
 from t2a.robot.report import ComponentCheck, FeasibilityReport
 
 _HELPER = "def t2a_turn_table(target):"
@@ -310,3 +310,23 @@ def test_validator_balances_any_mix_of_lines(body):
             balanced &= defs == 1  # calls to the program's own helper only
     balanced &= depth == 0
     assert (problems == []) == balanced, (body, problems)
+
+
+def test_the_program_waits_for_the_operator_to_refill_the_stack():
+    plan = block_plan(2, 2, 1, top_panels=True, cell=Cell(s1_count=1, s1_refill_input=3))
+    report = t2a.check_plan(plan)
+    assert report.ok, report.summary()
+    text = urscript_program(plan, report)
+    assert validate_urscript(text) == []
+    lines = [line.strip() for line in text.splitlines()]
+    wait = lines.index("while not get_standard_digital_in(3):")
+    assert lines[wait + 1 : wait + 6] == [
+        "sync()",
+        "end",
+        "while get_standard_digital_in(3):",
+        "sync()",
+        "end",
+    ]
+    # once, right before the pick of the second panel (component 5)
+    assert text.count("get_standard_digital_in(3)") == 2
+    assert lines[wait - 2].startswith("# component 5: panel at")

@@ -111,7 +111,7 @@ def test_infeasible_plan_is_refused_unless_forced(plan):
         urscript_program(bad_plan, rep)
     text = urscript_program(bad_plan, rep, force=True)
     assert validate_urscript(text) == []
-    assert "# skipped: pre_place" in text
+    assert "# skipped: place: it stands off the plate" in text
 
 
 def test_replaced_gripper_functions(plan, report):

@@ -173,7 +173,7 @@ def test_any_category_seed_and_words_give_a_sound_mesh(category, seed, words):
 
 
 @given(
-    st.lists(st.floats(0.01, 1.0), min_size=2, max_size=8),
+    st.lists(st.floats(0.02, 1.0), min_size=2, max_size=8),  # inner radius stays off the axis
     st.floats(0.002, 0.01),
     st.integers(6, 40),
 )

@@ -15,7 +15,7 @@ from robot_plans import block_plan
 from t2a.models import AssemblyPlan, Cell, Component
 from t2a.robot import UR20, pose_to_matrix
 from t2a.robot.check import check_plan
-from t2a.robot.collision import inside_corners
+from t2a.robot.collision import inside_corners, table_turn
 from t2a.robot.gripper import grasp_candidates, grasp_offset
 from t2a.robot.report import STEPS, ComponentCheck, FeasibilityReport
 
@@ -48,7 +48,7 @@ def test_is_exported_lazily():
 
 
 def test_place_step_puts_the_part_on_its_target(report, small_plan):
-    """The TCP at 'place', through the grasp, puts the component frame on its pose."""
+    """The TCP at 'place', through the grasp, puts the component frame on its (turned) pose."""
     arm = UR20()
     cell = small_plan.cell
     base = pose_to_matrix(cell.base_pose)
@@ -57,9 +57,10 @@ def test_place_step_puts_the_part_on_its_target(report, small_plan):
         place = next(s for s in check.steps if s.step == "place")
         tcp_build = base @ arm.fk(place.q) @ tcp
         part = tcp_build @ np.linalg.inv(check.grasp(small_plan.library))
-        np.testing.assert_allclose(part[:3, 3], comp.pose[:3], atol=1e-6)
+        target = table_turn(check.table_angle) @ pose_to_matrix(comp.pose)
+        np.testing.assert_allclose(part[:3, 3], target[:3, 3], atol=1e-6)
         # the part's normal (z) agrees; its yaw may differ by the symmetry's quarter turns
-        np.testing.assert_allclose(part[:3, 2], pose_to_matrix(comp.pose)[:3, 2], atol=1e-6)
+        np.testing.assert_allclose(part[:3, 2], target[:3, 2], atol=1e-6)
 
 
 def test_panel_on_a_vertical_face_is_approached_horizontally(report, small_plan):
@@ -67,12 +68,13 @@ def test_panel_on_a_vertical_face_is_approached_horizontally(report, small_plan)
     check = report.components[i]
     pre = next(s for s in check.steps if s.step == "pre_place")
     place = next(s for s in check.steps if s.step == "place")
-    base = pose_to_matrix(small_plan.cell.base_pose)
-    p_pre = (base @ pose_to_matrix(pre.tcp))[:3, 3]
-    p_place = (base @ pose_to_matrix(place.tcp))[:3, 3]
+    # back in the build frame: undo the robot base and the turntable's turn
+    build = np.linalg.inv(table_turn(check.table_angle)) @ pose_to_matrix(small_plan.cell.base_pose)
+    p_pre = (build @ pose_to_matrix(pre.tcp))[:3, 3]
+    p_place = (build @ pose_to_matrix(place.tcp))[:3, 3]
     move = p_place - p_pre
     np.testing.assert_allclose(move, [0, -small_plan.cell.safe_height, 0], atol=1e-9)
-    tcp_z = (base @ pose_to_matrix(place.tcp))[:3, 2]
+    tcp_z = (build @ pose_to_matrix(place.tcp))[:3, 2]
     np.testing.assert_allclose(tcp_z, [0, -1, 0], atol=1e-9)  # TCP z = -panel normal
 
 
@@ -109,7 +111,8 @@ def test_report_round_trips_through_json(report):
 
 
 def test_out_of_reach_component_is_named_with_pose_and_reason():
-    plan = block_plan(1, 1, 1, top_panels=False)
+    cell = Cell(plate_size=(6.0, 6.0), turntable=None)  # on the plate, beyond the arm
+    plan = block_plan(1, 1, 1, top_panels=False, cell=cell)
     far = Component(
         kind="structural",
         t=0,
@@ -151,7 +154,7 @@ def test_cube_from_the_panel_source_is_refused():
 
 
 def test_empty_panel_stack_is_reported():
-    cell = Cell(s1_count=1)
+    cell = Cell(s1_count=1, s1_refill_input=None)
     rep = check_plan(block_plan(1, 1, 1, top_panels=True, side_panel=True, cell=cell))
     fails = rep.failures()
     assert len(fails) == 1 and "stack is empty" in fails[0][1].reason

@@ -365,6 +365,9 @@ def simulate(
                     current = comp_i
                     comp = plan.components[comp_i]
                     src = pose_to_matrix(cell.s0_pose if comp.s == 0 else cell.s1_pose)
+                    if report.components[comp_i].refill:  # the operator refills S1
+                        world.picked = 0
+                        world.set_stack(0)
                     if comp.s == 1:
                         src[2, 3] -= world.picked * lib.panel_thickness
                     mass = lib.cube_mass if comp.kind == "structural" else lib.panel_mass

@@ -20,6 +20,7 @@ from t2a.executors.urscript import (
     GripperCalls,
     TurntableCalls,
     check_table_angles,
+    refill_wait,
     turntable_script,
     uses_turntable,
 )
@@ -113,7 +114,13 @@ def run_rtde(
     rtde.moveJ(list(map(float, report.home)), v, a)
     script(gripper.open.format(**fill))
     count = 0
+    refills = {c.index for c in report.components if c.refill and c.ok}
     for seg in report.segments():
+        if seg.component in refills and cell.s1_refill_input is not None:
+            refills.discard(seg.component)
+            wait = "".join(f"  {line}\n" for line in refill_wait(cell.s1_refill_input))
+            if not rtde.sendCustomScript(f"def t2a_refill():\n{wait}end\n"):
+                raise ExecutionError("the controller refused the S1 refill wait")
         if seg.kind == "turn":
             turn(seg.table[1])
             ok = True

@@ -38,6 +38,7 @@ __all__ = [
     "GripperCalls",
     "TurntableCalls",
     "check_table_angles",
+    "refill_wait",
     "sanitize_comment",
     "turn_call",
     "turntable_definition",
@@ -144,6 +145,24 @@ def turntable_script(
     """
     body = [*turntable_definition(calls, table), turn_call(calls, angle)]
     return f"def {name}():\n" + "".join(f"  {line}\n" for line in body) + "end\n"
+
+
+def refill_wait(digital_input: int) -> list[str]:
+    """Lines that wait for the operator's signal that the S1 stack is full again.
+
+    The operator refills the panel stack and switches standard digital input
+    ``digital_input`` on and off (a push button); the program goes on once it
+    has seen both, so one press is one refill.
+    """
+    return [
+        f"# S1 is empty: refill the panel stack, then press the button on DI {digital_input}",
+        f"while not get_standard_digital_in({digital_input}):",
+        "  sync()",
+        "end",
+        f"while get_standard_digital_in({digital_input}):",
+        "  sync()",
+        "end",
+    ]
 
 
 def uses_turntable(report: FeasibilityReport, cell: Cell) -> bool:
@@ -324,6 +343,8 @@ def urscript_program(
         where = ", ".join(f"{v:.3f}" for v in comp.pose[:3])
         label = "" if comp.label is None else f", label {comp.label}"
         add(f"# component {check.index}: {comp.kind} at ({where}) m{label}")
+        if check.refill and cell.s1_refill_input is not None:
+            body += refill_wait(cell.s1_refill_input)
         if not check.ok:
             bad = check.failure()
             reason = sanitize_comment(bad.reason if bad else "not checked")

@@ -39,6 +39,7 @@ URSCRIPT_FUNCTIONS: frozenset[str] = frozenset(
         "write_output_integer_register",
         "write_output_boolean_register",
         "read_input_boolean_register",
+        "get_standard_digital_in",
         "read_input_integer_register",
     }
 )

@@ -97,7 +97,8 @@ class Cell(T2AModel):
     of the top panel of a full ``s1_count`` stack, which drops by one panel
     thickness per pick: the default 100 panels of 5 mm stand 0.5 m tall on a
     stand whose top is 2 cm above the plate, so the last panel is still
-    picked above the plate.
+    picked above the plate. When the stack is empty the program waits for the
+    operator to refill it and say so on digital input ``s1_refill_input``.
 
     With a ``turntable`` (the default) the build plate is its round top
     (``turntable.radius``, ``plate_thickness`` thick) and turns with it;
@@ -107,7 +108,7 @@ class Cell(T2AModel):
 
     robot: str = Field(default="ur20", description="robot model name")
     base_pose: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(
-        default=np.array([0.0, -0.85, 0.0, 0.0, 0.0, math.pi / 2]),
+        default=np.array([0.0, -1.05, 0.0, 0.0, 0.0, math.pi / 2]),
         description="robot Base frame in the build frame",
     )
     home_q: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(
@@ -124,6 +125,13 @@ class Cell(T2AModel):
         description="top panel of a full S1 stack; the stack (s1_count panels) stands below it",
     )
     s1_count: int = Field(default=100, ge=1, description="panels in a full stack")
+    s1_refill_input: int | None = Field(
+        default=0,
+        ge=0,
+        le=7,
+        description="standard digital input the operator sets after refilling an empty S1 "
+        "stack (the program waits for it to go on, then off); None: no refills",
+    )
     safe_height: float = Field(default=0.15, gt=0, description="h_safe, metres")
     gripper: Gripper = Field(default_factory=Gripper)
     turntable: Turntable | None = Field(

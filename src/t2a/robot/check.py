@@ -325,6 +325,11 @@ class _Checker:
                 "gripper places only from above or from the side (leave downward faces out)",
                 tcp=self.tcp_base(pose_to_matrix(comp.pose)),
             ), q_prev
+        off = self._off_plate(comp)
+        if off:
+            return self._fail_all(
+                i, comp, "place", off, reachable=True, tcp=self.tcp_base(pose_to_matrix(comp.pose))
+            ), q_prev
         self.scene.excuse(self.corners.get(i, ()))
         angles = sorted(self.stops, key=lambda a: (abs(_wrap(a - self.angle)), -a))
         first: ComponentCheck | None = None
@@ -352,6 +357,36 @@ class _Checker:
                 if found is not None:
                     return found
         return self._at_every_stop(first, angles), q_prev
+
+    def _off_plate(self, comp: Component) -> str:
+        """Why ``comp`` would stand beside the plate instead of on it ('' when it is on it).
+
+        Only components resting on the plate (their box reaching down to z = 0) are
+        concerned; parts higher up may overhang as the structure holds them.
+        """
+        pose = pose_to_matrix(comp.pose)
+        half = 0.5 * np.abs(pose[:3, :3]) @ held_size(comp.kind, self.lib)
+        if pose[2, 3] - half[2] > 1e-3:
+            return ""
+        x, y = pose[0, 3], pose[1, 3]
+        table = self.cell.turntable
+        if table is not None:
+            reach = math.hypot(abs(x) + half[0], abs(y) + half[1])
+            if reach > table.radius + 1e-6:
+                return (
+                    f"it stands off the plate: its footprint reaches {reach:.3f} m from the "
+                    f"plate centre, the turntable's top has a radius of {table.radius} m "
+                    "(scale or move the structure, or set a larger Turntable.radius)"
+                )
+            return ""
+        w, d = self.cell.plate_size
+        if abs(x) + half[0] > w / 2 + 1e-6 or abs(y) + half[1] > d / 2 + 1e-6:
+            return (
+                f"it stands off the plate: its footprint reaches ({abs(x) + half[0]:.3f}, "
+                f"{abs(y) + half[1]:.3f}) m from the plate centre, the plate is {w} x {d} m "
+                "(scale or move the structure, or set a larger Cell.plate_size)"
+            )
+        return ""
 
     def _grasp_search(
         self, i: int, comp: Component, q_prev: np.ndarray, picked: int, angle: float
@@ -499,7 +534,13 @@ class _Checker:
         source = pose_to_matrix(cell.s0_pose if comp.s == 0 else cell.s1_pose)
         if comp.s == 1:
             if picked >= cell.s1_count:
-                return self._fail_all(i, comp, "above_pick", "the S1 panel stack is empty"), q_prev
+                return self._fail_all(
+                    i,
+                    comp,
+                    "above_pick",
+                    f"the S1 panel stack is empty after {cell.s1_count} panels and the cell "
+                    "has no refill (set Cell.s1_refill_input, or a larger Cell.s1_count)",
+                ), q_prev
             source[2, 3] -= picked * lib.panel_thickness
         turn = table_turn(angle)
         target = turn @ pose_to_matrix(comp.pose)
@@ -868,7 +909,12 @@ def check_plan(
     picked = 0
     comps = []
     for i, comp in enumerate(plan.components):
+        refill = comp.s == 1 and picked >= cell.s1_count and cell.s1_refill_input is not None
+        if refill:  # the operator refills the stack before this pick
+            picked = 0
         result, q = checker.component(i, comp, q, picked)
+        if refill:
+            result = result.model_copy(update={"refill": True})
         if result.ok:
             checker.angle = result.table_angle
         # a failing component is skipped by forced programs: the stack keeps its panel

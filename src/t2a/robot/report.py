@@ -122,6 +122,10 @@ class ComponentCheck(T2AModel):
         "vector in the component's target frame (rad); (0, 0) for a square grasp",
     )
     cycle_time: float = Field(default=0.0, ge=0, description="s, gripper actions included")
+    refill: bool = Field(
+        default=False,
+        description="the S1 stack ran empty: the operator refills it before this pick",
+    )
     table_angle: float = Field(
         default=0.0,
         description="turntable angle while this component is placed (rad); its target in "

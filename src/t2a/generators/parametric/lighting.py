@@ -46,7 +46,9 @@ def lamp(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     base_t = uniform(rng, 0.025, 0.04)
     b.frustum("base", base_r, base_r * uniform(rng, 0.8, 0.95), 0.0, base_t)
     shade_z0 = h - shade_h
-    hub_z = shade_z0 + shade_h * uniform(rng, 0.55, 0.75)
+    # the shade rests on spokes at its bottom rim (a bottom spider): a shade hung from
+    # spokes higher up would have to be built from the top down, under what holds it
+    hub_z = shade_z0 + 0.005  # the spokes in the same cube layer as the rim
     b.cylinder("pole", pole_r, base_t, hub_z)
     wall = 0.006
     square = request.shape in ("square", "rectangular")
@@ -54,10 +56,11 @@ def lamp(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
         _square_shade(b, r_bottom, r_top, shade_z0, h, wall)
     else:
         b.tube("shade", r_bottom, r_top, shade_z0, h, wall)
-    # spokes from the pole top to the shade wall at the same height
+    # spokes from the pole top to the shade wall at the same height, four so that
+    # the ring stands on them on every side
     frac = (hub_z - shade_z0) / shade_h
     r_at = r_bottom + (r_top - r_bottom) * frac - wall
-    for x, y in circle_points(r_at, 3, np.pi / 2):
+    for x, y in circle_points(r_at, 4):
         b.rod("shade", (0.0, 0.0, hub_z), (x, y, hub_z), 0.004)
     return dims
 
