@@ -388,7 +388,7 @@ def test_the_surface_of_any_cube_structure_voxelizes_back_to_it(occupancy, flip)
     sizes = [(labels == label).sum() for label in grounded]
     expected = labels == grounded[int(np.argmax(sizes))]
     mesh = t2a.normalize(voxel_surface(expected, 0.1, flip=flip))
-    grid = quiet_voxelize(mesh, 0.1)
+    grid = quiet_voxelize(mesh, 0.1, bridge=False)
     nonempty = [
         np.flatnonzero(expected.any(axis=tuple(b for b in range(3) if b != a))) for a in range(3)
     ]
@@ -432,3 +432,43 @@ def test_no_point_of_the_surface_is_farther_than_04_pitch_from_a_cube(corners, p
         grid = t2a.voxelize(mesh, pitch, islands="keep", fill=False)
     points, _ = trimesh.sample.sample_surface(mesh.to_trimesh(), 2000, seed=0)
     assert distance_to_cubes(grid, points).max() <= 0.4 * pitch
+
+
+def _edge_only_steps(occ: np.ndarray) -> int:
+    """Pairs of cubes that touch only along an edge (both cells beside them empty)."""
+    count = 0
+    for a, b in ((0, 1), (0, 2), (1, 2)):
+        for sign in (1, -1):
+            u = [0, 0, 0]
+            v = [0, 0, 0]
+            u[a], v[b] = 1, sign
+            p = np.pad(occ, 1)
+            c = p[1:-1, 1:-1, 1:-1]
+            far = np.roll(np.roll(p, -u[a], axis=a), -v[b], axis=b)[1:-1, 1:-1, 1:-1]
+            at_u = np.roll(p, -u[a], axis=a)[1:-1, 1:-1, 1:-1]
+            at_v = np.roll(p, -v[b], axis=b)[1:-1, 1:-1, 1:-1]
+            count += int((c & far & ~at_u & ~at_v).sum())
+    return count
+
+
+@settings(max_examples=80, deadline=None)
+@given(occupancy=arrays(bool, st.tuples(*[st.integers(2, 6)] * 3)))
+def test_bridging_leaves_no_edge_only_contact_and_keeps_every_cube(occupancy):
+    from t2a.discretize.bridges import bridge_edges
+
+    bridged, added = bridge_edges(occupancy)
+    assert (bridged | ~occupancy).all()  # every cube kept
+    assert added == int(bridged.sum() - occupancy.sum())
+    assert _edge_only_steps(bridged) == 0
+
+
+def test_a_round_ring_becomes_face_connected():
+    """A thin round wall (a lamp shade, a bin) steps diagonally; bridges join its cubes."""
+    from t2a.pipeline.scale import fit_mesh
+
+    mesh = fit_mesh(t2a.generate("Assemble a lamp"), pitch=0.1, cubes=10)  # as Design does
+    loose = quiet_voxelize(mesh, 0.1, bridge=False)
+    joined = quiet_voxelize(mesh, 0.1)
+    assert _edge_only_steps(loose.occupancy) > 0
+    assert _edge_only_steps(joined.occupancy) == 0
+    assert joined.occupancy.sum() > loose.occupancy.sum()

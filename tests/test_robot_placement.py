@@ -36,3 +36,14 @@ def test_search_brings_a_far_structure_into_reach():
     report = t2a.check_plan(plan, search_placement=True)
     assert report.ok, report.summary()
     assert report.placement != (0.0, 0.0, 0.0)
+
+
+def test_with_a_turntable_the_footprint_stays_on_the_round_top():
+    cell = Cell()  # the default turntable, radius 0.6 m
+    plan = block_plan(4, 2, 1, top_panels=False, cell=cell)
+    found = search_placement(plan)
+    moved = apply_placement(plan, found.x, found.y, found.yaw)
+    corners = np.array([c.pose[:2] for c in moved.components])
+    reach = np.hypot(np.abs(corners[:, 0]) + 0.05, np.abs(corners[:, 1]) + 0.05).max()
+    assert reach <= cell.turntable.radius + 1e-9
+    assert found.reachable == found.total

@@ -500,8 +500,10 @@ def _cube_backs(cells: np.ndarray, ctx: _Context) -> np.ndarray:
     """Approach of each cube (index against it): down, or sideways when down is blocked.
 
     Down is blocked by a cube placed earlier (a part hanging from above). A
-    sideways corridor must then be free of earlier cubes, the plate and every
-    panel of the plan (panels are ordered later and might go on first).
+    sideways corridor, outward from the structure's centre first, must then be
+    free of earlier cubes and the plate, and preferably of every panel (panels are
+    ordered later and might go on first); failing that, panels in the way are
+    made to wait for the cube (`_panels_after_cubes`).
     """
     lib = ctx.library
     world = World(
@@ -524,12 +526,21 @@ def _cube_backs(cells: np.ndarray, ctx: _Context) -> np.ndarray:
     stuck = np.zeros(n, bool)
     by_cube = (hits.kind == CUBE) & (hits.index < hits.mover)
     stuck[hits.mover[by_cube]] = True
+    centre = cells[:, :2].mean(axis=0) if n else np.zeros(2)
     for i in np.flatnonzero(stuck).tolist():
-        for back in (0, 1, 2, 3):
-            one = corridor_blockers(world, cells[i : i + 1], np.array([back]), np.zeros(1, bool), h)
-            if not blocked(one, np.array([i])).any():
-                backs[i] = back
-                break
+        # outward first: the arm reaches the outside of the structure, not its inside
+        out = cells[i, :2] - centre
+        sides = sorted((0, 1, 2, 3), key=lambda b: -float(NORMALS[b, :2] @ out))
+        found = {
+            b: corridor_blockers(world, cells[i : i + 1], np.array([b]), np.zeros(1, bool), h)
+            for b in sides
+        }
+        clear = [b for b in sides if not blocked(found[b], np.array([i])).any()]
+        # else a side where only panels are in the way: they wait for this cube
+        # (`_panels_after_cubes`), as they never go on before their own cube
+        waits = [b for b in sides if not (found[b].kind != PANEL).any()]
+        if clear or waits:
+            backs[i] = (clear or waits)[0]
     return backs
 
 

@@ -9,7 +9,8 @@ The occupancy rule (documented in ``docs/discretize.md``):
    cube thick, open meshes work, and the result does not depend on the
    triangulation.
 3. Closed interiors are filled (`scipy.ndimage.binary_fill_holes`): every
-   empty cell that the occupied cells enclose becomes a cube.
+   empty cell that the occupied cells enclose becomes a cube; then edge-only
+   contacts are bridged (`t2a.discretize.bridges`): cubes join by their faces.
 4. Loose islands are dropped, joined or kept (`t2a.discretize.islands`),
    with a `t2a.T2AWarning` saying how many cubes they held.
 5. The grid is cropped to the occupied cells (keeping layer 0).
@@ -24,6 +25,7 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
+from t2a.discretize.bridges import bridge_edges
 from t2a.discretize.convert import as_mesh, triangles
 from t2a.discretize.islands import IslandMode, resolve_islands
 from t2a.discretize.occupancy import surface_cells
@@ -49,6 +51,7 @@ def voxelize(
     max_cubes: int | None = DEFAULT_MAX_CUBES,
     islands: IslandMode = "drop",
     fill: bool = True,
+    bridge: bool = True,
 ) -> VoxelGrid:
     """Turn a mesh into structural cubes of edge ``pitch``.
 
@@ -65,6 +68,9 @@ def voxelize(
             with bridges of cubes, or ``"keep"`` them.
         fill: fill closed interiors (default True); False keeps only the cells
             the surface passes through.
+        bridge: close edge-only contacts (default True): two cubes that touch
+            only along an edge get a cube between them (`t2a.discretize.bridges`),
+            since magnets join faces; False keeps the surface cells as they are.
 
     Returns:
         A `VoxelGrid` whose cell (0, 0, 0) rests on the mesh's lowest point,
@@ -116,6 +122,8 @@ def voxelize(
     occupancy = surface.occupied.reshape(placement.shape)
     if fill:
         occupancy = ndimage.binary_fill_holes(occupancy)
+    if bridge:
+        occupancy, _ = bridge_edges(occupancy)
     if not occupancy.any():
         raise DiscretizationError(
             "the mesh yields no cube at this pitch; use a smaller pitch or check the mesh"

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from t2a.models import AssemblyPlan, Cell, Component
+from t2a.robot.collision import table_turn
 from t2a.robot.gripper import grasp_offset, held_size, yaw_indices
 from t2a.robot.kinematics import URArm, matrix_to_pose, pose_to_matrix
 
@@ -80,21 +81,26 @@ def _score(plan: AssemblyPlan, cell: Cell, arm: URArm, move: np.ndarray) -> tupl
     base_inv = np.linalg.inv(pose_to_matrix(cell.base_pose))
     tcp_inv = np.linalg.inv(pose_to_matrix(cell.gripper.tcp))
     seed = np.asarray(cell.home_q, float)
+    stops = [0.0] if cell.turntable is None else cell.turntable.stops().tolist()
     reached, farthest = 0, 0.0
     for c in plan.components:
-        target = move @ pose_to_matrix(c.pose)
-        back = np.eye(4)
-        back[:3, 3] = -(move[:3, :3] @ c.approach) * cell.safe_height
         ok = False
-        for k in yaw_indices(c.kind, plan.library):
-            g = grasp_offset(c.kind, plan.library, k)
-            place = base_inv @ target @ g
-            pre = base_inv @ back @ target @ g
-            q = arm.ik(pre @ tcp_inv, seed)
-            if q is not None and arm.ik(place @ tcp_inv, q) is not None:
-                ok = True
-                farthest = max(farthest, float(np.hypot(*place[:2, 3])))
-                seed = q
+        for stop in stops:  # with a turntable: at any of its stops
+            turned = table_turn(stop) @ move
+            target = turned @ pose_to_matrix(c.pose)
+            back = np.eye(4)
+            back[:3, 3] = -(turned[:3, :3] @ c.approach) * cell.safe_height
+            for k in yaw_indices(c.kind, plan.library):
+                g = grasp_offset(c.kind, plan.library, k)
+                place = base_inv @ target @ g
+                pre = base_inv @ back @ target @ g
+                q = arm.ik(pre @ tcp_inv, seed)
+                if q is not None and arm.ik(place @ tcp_inv, q) is not None:
+                    ok = True
+                    farthest = max(farthest, float(np.hypot(*place[:2, 3])))
+                    seed = q
+                    break
+            if ok:
                 break
         reached += ok
     return reached, farthest
@@ -112,7 +118,9 @@ def search_placement(
 
     Args:
         plan: the plan (build frame).
-        cell: the cell (default ``plan.cell``); its plate bounds the search.
+        cell: the cell (default ``plan.cell``); its plate (the turntable's round top,
+            if it has one) bounds the search, and with a turntable a component counts
+            as reachable at any of the table's stops.
         arm: the arm (default ``URArm(cell.robot)``).
         step: grid spacing of the positions tried (m).
         yaws: rotations about z tried (rad).
@@ -122,7 +130,8 @@ def search_placement(
     """
     cell = cell or plan.cell
     arm = arm or URArm(cell.robot)
-    w, d = cell.plate_size
+    table = cell.turntable
+    w, d = cell.plate_size if table is None else (2 * table.radius, 2 * table.radius)
     foot = _footprint(plan)
     candidates = []
     for yaw in yaws:
@@ -131,6 +140,8 @@ def search_placement(
         lo, hi = (pts.min(axis=0), pts.max(axis=0)) if len(pts) else (np.zeros(2), np.zeros(2))
         for x in _range(-w / 2 - lo[0], w / 2 - hi[0], step):
             for y in _range(-d / 2 - lo[1], d / 2 - hi[1], step):
+                if table is not None and _beyond(pts + np.array([x, y]), table.radius):
+                    continue  # the footprint stays on the round top
                 candidates.append((abs(x) + abs(y) + 0.1 * abs(yaw), float(x), float(y), yaw))
     candidates.sort()
     if not candidates:  # the structure is larger than the plate: stay where it is
@@ -145,6 +156,11 @@ def search_placement(
             break  # nothing farther from where the planner put it can do better
     assert best is not None
     return best
+
+
+def _beyond(points: np.ndarray, radius: float) -> bool:
+    """Whether any of the (n, 2) points (m) lies farther than ``radius`` from the axis."""
+    return bool(len(points)) and float(np.hypot(points[:, 0], points[:, 1]).max()) > radius + 1e-9
 
 
 def _range(lo: float, hi: float, step: float) -> np.ndarray:
