@@ -26,7 +26,7 @@ _FACES = ndimage.generate_binary_structure(3, 1)
 _FACES[1, 1, 1] = False
 
 
-def _shift(a: np.ndarray, offset: tuple[int, int, int]) -> np.ndarray:
+def _shift(a: np.ndarray, offset: tuple[int, ...]) -> np.ndarray:
     """``a`` moved by ``offset`` cells (out = a[i - offset]), zero-filled."""
     out = np.zeros_like(a)
     src = tuple(slice(max(-o, 0), a.shape[k] - max(o, 0)) for k, o in enumerate(offset))
