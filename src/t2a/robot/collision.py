@@ -181,6 +181,7 @@ class CollisionScene:
         self._active[links] = True
         self._active[self._gripper] = True
         self._active[self._plate] = True
+        self._state: tuple[object, ...] | None = None  # the last set_state's arguments
         self.set_state(placed=0, holding=None, source_parts=True, stack_picked=0)
 
     # --- building ---------------------------------------------------------
@@ -253,6 +254,17 @@ class CollisionScene:
             stack_picked: panels already taken from S1 (the stack is that much lower).
             table: the turntable angle (rad): the structure stands turned by it.
         """
+        parts = (source_parts, source_parts) if isinstance(source_parts, bool) else source_parts
+        key = (
+            placed,
+            None if holding is None else (holding[0], np.asarray(holding[1], float).tobytes()),
+            tuple(map(bool, parts)),
+            stack_picked,
+            table,
+        )
+        if key == self._state:
+            return  # the scene stands as asked
+        self._state = key
         gm = self.geom_model
         self._set_table(table)
         comps = np.array(self._components, dtype=int)
@@ -263,7 +275,6 @@ class CollisionScene:
             if holding is not None and holding[0] == kind:
                 placement = self._tool_in_joint @ self.tool_tcp @ holding[1]
                 gm.geometryObjects[idx].placement = pin.SE3(placement)
-        parts = (source_parts, source_parts) if isinstance(source_parts, bool) else source_parts
         lib, m = self.library, self.margin
         drop = stack_picked * lib.panel_thickness
         s1 = pose_to_matrix(self.cell.s1_pose)
@@ -302,6 +313,7 @@ class CollisionScene:
         more than ``resolution`` (m) between samples, and each sample is checked.
         Leaves the scene at ``end``.
         """
+        self._state = None  # the table moves outside set_state
         placed = [k for k, idx in enumerate(self._components) if self._active[idx]]
         if not placed or start == end:
             self._set_table(end)
