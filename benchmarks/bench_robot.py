@@ -10,6 +10,9 @@ Run: ``python benchmarks/bench_robot.py [--quick]``. Prints, in one process:
    time per component against the robot time it checks.
 3. The PyBullet reference executor on the same chair: real-time factor and
    the largest placement error.
+4. With ``--objects``: the paper's objects (`t2a.evaluation.paper.PAPER_BUILDS`)
+   through `t2a.Design` at the default cell: components, turns of the table,
+   check wall time against the robot time it checks.
 """
 
 from __future__ import annotations
@@ -91,9 +94,32 @@ def bench_sim(plan: t2a.AssemblyPlan, report: t2a.FeasibilityReport) -> None:
     print(f"  ok: {sim.ok} ({sim.message})")
 
 
+def bench_objects() -> None:
+    from t2a.evaluation.paper import PAPER_BUILDS
+
+    print("check_plan on the paper's objects (t2a.Design, default cell, 10 cm):")
+    print(
+        f"  {'object':20s} {'parts':>6s} {'ok':>5s} {'turns':>6s} {'check s':>8s} "
+        f"{'robot s':>8s} {'ratio':>6s}"
+    )
+    for name, (prompt, feedback) in PAPER_BUILDS.items():
+        design = t2a.Design.from_prompt(prompt, image_size=64, check_robot=False)
+        if feedback:
+            design.feedback(feedback)
+        t0 = time.perf_counter()
+        report = t2a.check_plan(design.plan)
+        wall = time.perf_counter() - t0
+        turns = sum(s.kind == "turn" for s in report.segments())
+        print(
+            f"  {name:20s} {len(design.plan.components):6d} {report.ok!s:>5s} "
+            f"{turns:6d} {wall:8.1f} {report.total_time:8.0f} {report.total_time / wall:6.1f}"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="IK only")
+    ap.add_argument("--objects", action="store_true", help="also the paper's objects")
     args = ap.parse_args()
     bench_ik(200 if args.quick else 1000)
     if args.quick:
@@ -101,6 +127,8 @@ def main() -> None:
     plan = chair_plan()
     report = bench_check(plan)
     bench_sim(plan, report)
+    if args.objects:
+        bench_objects()
 
 
 if __name__ == "__main__":

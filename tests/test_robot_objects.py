@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import t2a
+from t2a.evaluation.paper import PAPER_BUILDS
 from t2a.executors import validate_urscript
 from t2a.robot import pose_to_matrix
 
@@ -50,11 +51,55 @@ def test_chair_builds_in_simulation_within_5_mm(chair):
     assert sim.stats["max_position_error"] < 0.005
 
 
+def _design_and_check(name: str) -> dict:
+    """One object through `t2a.Design` at the default cell (runs in a worker process)."""
+    from t2a.executors import validate_urscript as validate
+
+    prompt, feedback = PAPER_BUILDS[name]
+    design = t2a.Design.from_prompt(prompt, image_size=64, check_robot=feedback is None)
+    if feedback:
+        design.feedback(feedback)
+    report = design.feasibility or t2a.check_plan(design.plan)
+    program = (
+        t2a.get_executor("urscript").execute(design.plan, None, report).program if report.ok else ""
+    )
+    return {
+        "ok": report.ok,
+        "summary": report.summary(),
+        "components": len(design.plan.components),
+        "panels": sum(c.kind == "panel" for c in design.plan.components),
+        "turns": sum(s.kind == "turn" for s in report.segments()),
+        "problems": validate(program) if program else ["no program"],
+        "picks": program.count("rq_close_and_wait()"),
+    }
+
+
+@pytest.fixture(scope="module")
+def paper_objects() -> dict[str, dict]:
+    """Every paper object checked, two at a time (the machine has two cores)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        return dict(zip(PAPER_BUILDS, pool.map(_design_and_check, PAPER_BUILDS)))
+
+
 @pytest.mark.slow
-def test_shelf_passes():
-    plan = _plan("build a shelf with two tiers", None)
-    report = t2a.check_plan(plan)
-    assert report.ok, report.summary()
+@pytest.mark.parametrize("name", list(PAPER_BUILDS))
+def test_the_papers_objects_pass_the_check_and_their_programs_validate(paper_objects, name):
+    got = paper_objects[name]
+    assert got["ok"], got["summary"]
+    assert got["panels"] > 0
+    assert got["problems"] == []
+    assert got["picks"] == got["components"]
+
+
+@pytest.mark.slow
+def test_panels_all_round_need_the_turntable(paper_objects):
+    """Lamp shade and bin walls face every way: the far ones are turned towards the arm."""
+    assert paper_objects["lamp"]["turns"] > 0
+    assert paper_objects["trash can"]["turns"] > 0
+    assert paper_objects["table"]["turns"] == 0  # a tabletop is reached from one side
 
 
 @pytest.fixture(scope="module")

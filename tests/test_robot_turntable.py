@@ -32,6 +32,7 @@ def test_a_far_side_panel_needs_the_turntable(turned):
     assert report.ok, report.summary()
     panel = report.components[-1]
     assert panel.kind == "panel" and panel.table_angle != 0.0
+    assert "the table turns 1 time(s)" in report.summary()
     # without the table the same panel is out of reach
     fixed = check_plan(plan.model_copy(update={"cell": Cell(turntable=None)}))
     assert [i for i, _ in fixed.failures()] == [len(plan.components) - 1]
@@ -124,6 +125,7 @@ def test_an_empty_stack_is_refilled_by_the_operator():
     report = check_plan(plan)
     assert report.ok, report.summary()
     assert [c.refill for c in report.components] == [False] * 5 + [True]
+    assert "the S1 stack is refilled 1 time(s)" in report.summary()
 
 
 @given(step=st.floats(0.05, 2 * math.pi))

@@ -11,7 +11,7 @@ from its own numbers and reports the mismatch rather than bending either.
 
 from __future__ import annotations
 
-__all__ = ["DISCORDANT", "PARTICIPANTS", "TABLE1_COUNTS"]
+__all__ = ["DISCORDANT", "PAPER_BUILDS", "PARTICIPANTS", "TABLE1_COUNTS"]
 
 PARTICIPANTS = 32
 
@@ -27,4 +27,17 @@ DISCORDANT: dict[tuple[str, str], tuple[int, int]] = {
     ("VLM", "Rule"): (56, 7),
     ("VLM", "Random"): (143, 2),
     ("Rule", "Random"): (94, 2),
+}
+
+#: The objects the paper builds, as a user would ask for them: the five of the user
+#: study (Table 1) and the appendix's bowl and round coffee table. Name ->
+#: (prompt, the paper's feedback or None).
+PAPER_BUILDS: dict[str, tuple[str, str | None]] = {
+    "chair": ("Make me a chair", None),
+    "table": ("a table", None),
+    "lamp": ("Assemble a lamp", "Put panels on the lampshade"),
+    "shelf": ("Build a shelf with two tiers", None),
+    "trash can": ("a trash can", None),
+    "bowl": ("A wide bowl", "Panels only for the bottom"),
+    "round coffee table": ("I want a round coffee table", None),
 }

@@ -260,7 +260,15 @@ class FeasibilityReport(T2AModel):
         """One line per failing component, or a line saying all passed."""
         fails = self.failures()
         if not fails and not self.final_reason:
-            return f"all {len(self.components)} components pass; build time {self.total_time:.1f} s"
+            turns = sum(s.kind == "turn" for s in self.segments())
+            refills = sum(c.refill for c in self.components)
+            extra = (f"; the table turns {turns} time(s)" if turns else "") + (
+                f"; the S1 stack is refilled {refills} time(s)" if refills else ""
+            )
+            return (
+                f"all {len(self.components)} components pass; build time "
+                f"{self.total_time:.1f} s{extra}"
+            )
         lines = [f"{len(fails)} of {len(self.components)} components fail:"]
         for i, s in fails:
             c = self.components[i]
