@@ -9,6 +9,12 @@ kept. Every motion is then sampled as it will run (joint-space straight line for
 transit moves, straight TCP line for approach and retreat) and checked for
 collisions of the arm, gripper and held component with the plate, the sources
 and the components already placed. Ruckig times each segment.
+
+With a turntable (`t2a.Turntable`, the default cell has one) a component the
+arm cannot place at the table's current angle is tried at the table's other
+stops: the table turns after the lift, while the arm waits above the source
+holding the part, and the turn's sweep of the structure is checked against the
+arm. When the S1 stack runs empty the operator refills it (`Cell.s1_refill_input`).
 """
 
 from __future__ import annotations
@@ -137,6 +143,9 @@ class _Checker:
             speed = float(min(speed, allowed))
         return arr, length, speed
 
+    #: evenly spaced samples of each joint move checked before the dense walk
+    coarse_samples = 9
+
     def collide_path(self, path: np.ndarray, step: Step, dense: bool, tcp: np.ndarray) -> None:
         """Check a joint path for collisions.
 
@@ -145,6 +154,8 @@ class _Checker:
         as the clearance bound allows (no point of the robot moves farther than the
         bound, given per-joint lever arms), and never less than ``resolution``.
         Without it only the path points are checked (they are ``resolution`` apart).
+        A few evenly spaced samples of each piece go first (`coarse_samples`), so a
+        move that collides is usually rejected before the walk.
         """
         scene = self.scene
         if not dense:
@@ -153,6 +164,12 @@ class _Checker:
                 if hits:
                     raise _Fail(step, f"collision: {hits[0]}", tcp)
             return
+        # a coarse pass first: a colliding move is usually caught in a few queries
+        for a, b in itertools.pairwise(path):
+            for s in np.linspace(0.0, 1.0, self.coarse_samples)[1:-1]:
+                hits = scene.collisions(a + (b - a) * s)
+                if hits:
+                    raise _Fail(step, f"collision: {hits[0]}", tcp)
         for a, b in itertools.pairwise(path):
             reach = float(np.abs(b - a) @ self.lever)  # max point travel over the piece, m
             s = 0.0
@@ -352,8 +369,9 @@ class _Checker:
                 retry.append(angle)
         assert first is not None
         if comp.kind == "panel" and max(self.max_shift, self.max_tilt) > 0:
+            budget = [self.max_grasp_tries]  # full checks left, over every angle
             for angle in retry:
-                found = self._grasp_search(i, comp, q_prev, picked, angle)
+                found = self._grasp_search(i, comp, q_prev, picked, angle, budget)
                 if found is not None:
                     return found
         return self._at_every_stop(first, angles), q_prev
@@ -389,24 +407,32 @@ class _Checker:
         return ""
 
     def _grasp_search(
-        self, i: int, comp: Component, q_prev: np.ndarray, picked: int, angle: float
+        self,
+        i: int,
+        comp: Component,
+        q_prev: np.ndarray,
+        picked: int,
+        angle: float,
+        budget: list[int],
     ) -> tuple[ComponentCheck, np.ndarray] | None:
-        """The first off-centre or tilted grasp of a panel that passes at ``angle``, if any."""
+        """The first off-centre or tilted grasp of a panel that passes at ``angle``, if any.
+
+        ``budget`` holds the number of full checks still allowed; each one spends one.
+        """
         pose = table_turn(angle) @ pose_to_matrix(comp.pose)
         to_robot = self.base[:3, 3] - pose[:3, 3]
         to_robot[2] = 0.0
         norm = float(np.linalg.norm(to_robot))
         away = to_robot / norm if norm > 1e-9 else None
-        tried = 0
         for shift, tilt in grasp_candidates(
             self.lib, pose[:3, :3], self.max_shift, self.max_tilt, away
         ):
             for k in yaw_indices(comp.kind, self.lib):
-                if tried >= self.max_grasp_tries:
+                if budget[0] <= 0:
                     return None
                 if self._screen(i, comp, picked, angle, [(shift, tilt, k)], q_prev) is not None:
                     continue
-                tried += 1
+                budget[0] -= 1
                 alt, q_alt = self._attempt(i, comp, q_prev, picked, (shift, tilt), k, angle)
                 if alt.ok:
                     return alt, q_alt
@@ -434,7 +460,7 @@ class _Checker:
     max_shift = MAX_GRASP_SHIFT
     #: largest tilt of the tool off a vertical panel's normal (rad; 0 keeps it square)
     max_tilt = MAX_GRASP_TILT
-    #: off-centre candidates whose motion is checked at most, per component and angle
+    #: off-centre candidates whose motion is checked at most, per component
     max_grasp_tries = 12
 
     def _screen(
@@ -646,24 +672,21 @@ class _Checker:
                 )
                 continue
             try:
+                # the approach and retreat first: they are cheap and fail more often
+                approach, length2, speed2 = self._place_line(
+                    i, hold, src_parts, after, angle, q_pre, t_pre, t_place
+                )
                 self.scene.set_state(
                     placed=i, holding=hold, source_parts=src_parts, stack_picked=after, table=angle
                 )
-                if self.scene.collisions(q_pre):  # standing at pre-place: no path can help
-                    raise _Fail("pre_place", f"collision: {self.scene.collisions(q_pre)[0]}", t_pre)
-                over, q_pre = self.transit(
+                over, q_goal = self.transit(
                     q_above, t_above, q_pre, t_pre, "pre_place", i, True, self.tops[i]
                 )
-                approach, length2, speed2 = self.line(q_pre, t_pre, t_place, "place")
-                self.collide_path(approach, "place", dense=False, tcp=t_place)
-                self.scene.set_state(
-                    placed=i + 1,
-                    holding=None,
-                    source_parts=src_parts,
-                    stack_picked=after,
-                    table=angle,
-                )
-                self.collide_path(approach[::-1], "retreat", dense=False, tcp=t_pre)
+                if not np.allclose(q_goal, q_pre):  # reached with the base turned a full turn
+                    q_pre = q_goal
+                    approach, length2, speed2 = self._place_line(
+                        i, hold, src_parts, after, angle, q_pre, t_pre, t_place
+                    )
                 placed = (k, t_pre, t_place, q_pre, approach, length2, speed2, over)
                 break
             except _Fail as f:
@@ -710,6 +733,31 @@ class _Checker:
         ), q_pre
 
     gripper_time = 0.5
+
+    def _place_line(
+        self,
+        i: int,
+        hold: tuple[str, np.ndarray],
+        src_parts: tuple[bool, bool],
+        after: int,
+        angle: float,
+        q_pre: np.ndarray,
+        t_pre: np.ndarray,
+        t_place: np.ndarray,
+    ) -> tuple[np.ndarray, float, float]:
+        """The straight approach from pre-place, checked holding the part and back without it."""
+        self.scene.set_state(
+            placed=i, holding=hold, source_parts=src_parts, stack_picked=after, table=angle
+        )
+        if self.scene.collisions(q_pre):  # standing at pre-place: no path can help
+            raise _Fail("pre_place", f"collision: {self.scene.collisions(q_pre)[0]}", t_pre)
+        approach, length, speed = self.line(q_pre, t_pre, t_place, "place")
+        self.collide_path(approach, "place", dense=False, tcp=t_place)
+        self.scene.set_state(
+            placed=i + 1, holding=None, source_parts=src_parts, stack_picked=after, table=angle
+        )
+        self.collide_path(approach[::-1], "retreat", dense=False, tcp=t_pre)
+        return approach, length, speed
 
     # --- helpers ----------------------------------------------------------
     max_tries = 8
@@ -848,6 +896,10 @@ def check_plan(
     max_grasp_tilt: float = MAX_GRASP_TILT,
 ) -> FeasibilityReport:
     """Check every step of every component of ``plan`` in ``cell``.
+
+    Components are placed with the turntable at the angle they need (the current
+    one when it works: `ComponentCheck.table_angle`, turn segments in the motion);
+    a component resting on the plate must stand on it.
 
     Args:
         plan: the assembly plan (build frame).
