@@ -171,6 +171,18 @@ def test_a_part_hanging_from_above_comes_after_what_holds_it():
     assert t2a.verify_sequence(plan) == []
 
 
+def test_a_hanging_cube_comes_in_from_outside_the_structure():
+    """Both sides are free; the arm works from the outside, so the outer side wins."""
+    occ = np.zeros((5, 1, 4), bool)
+    occ[4, 0, :] = True  # a post at the +x end
+    occ[:, 0, 3] = True  # an arm on top, towards -x
+    occ[1, 0, 2] = True  # a cube hanging near the arm's outer (-x) end
+    *_, plan = plan_of(occ, "+z")
+    hanging = next(c for c in plan.components if c.voxel == (1, 0, 2))
+    np.testing.assert_allclose(hanging.approach, [1.0, 0.0, 0.0])  # moving +x: from -x
+    assert t2a.verify_sequence(plan) == []
+
+
 def test_floating_cubes_are_an_error_that_names_them():
     occ = np.zeros((3, 1, 4), bool)
     occ[0, 0, 0] = True
