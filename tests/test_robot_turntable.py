@@ -145,3 +145,20 @@ def test_turn_time_grows_with_the_turn(a, b):
     if abs(a - b) > 1e-9:
         assert t >= table.settle + abs(a - b) / table.speed
     assert table.turn_duration(a, a) == 0.0
+
+
+def test_a_gripper_body_of_its_own_size_is_what_collides():
+    """`Gripper.body` replaces the model's body box: a wide one hits a neighbour."""
+    from t2a.models import Gripper
+    from t2a.robot.gripper import gripper_shape
+
+    assert gripper_shape(Gripper()).body == (0.09, 0.07)
+    assert gripper_shape(Gripper(body=(0.3, 0.3))).body == (0.3, 0.3)
+    with pytest.raises(ValueError, match="two positive lengths"):
+        Gripper(body=(0.0, 0.1))
+    plan = block_plan(2, 2, 2, top_panels=False, side_panel=True)  # a panel 0.15 m up
+    assert check_plan(plan).ok
+    huge = Cell(gripper=Gripper(body=(0.6, 0.6)))  # reaches 0.3 m round the tool's axis
+    report = check_plan(plan.model_copy(update={"cell": huge}), max_grasp_shift=0.0)
+    ((index, _),) = report.failures()  # the side panel: the body hits the plate at every stop
+    assert index == len(plan.components) - 1

@@ -32,11 +32,20 @@ class Gripper(T2AModel):
     open_width: float = Field(default=0.05, gt=0, description="w_open, metres")
     release_width: float = Field(default=0.04, gt=0, description="w_release, metres")
     force: int = Field(default=100, ge=0, le=255, description="f_grab, Robotiq 0-255")
+    body: tuple[float, float] | None = Field(
+        default=None,
+        description="collision box of the body across the TCP axis: along the closing axis "
+        "and across it (m); None: the model's (Hand-E 0.09 x 0.07, 2F-85 0.14 x 0.07)",
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Gripper:
         if self.open_width > self.stroke or self.release_width > self.stroke:
             raise ValueError(f"widths cannot exceed the gripper's stroke ({self.stroke} m)")
+        if self.body is not None and min(self.body) <= 0:
+            raise ValueError(
+                f"the body's size must be two positive lengths in metres, not {self.body}"
+            )
         return self
 
 

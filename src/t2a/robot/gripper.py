@@ -28,6 +28,7 @@ fingers 50 mm).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -96,8 +97,11 @@ _SHAPES = {
 
 
 def gripper_shape(gripper: Gripper) -> GripperShape:
-    """The collision shape of ``gripper.model``."""
-    return _SHAPES[gripper.model]
+    """The collision shape of ``gripper.model``, with ``gripper.body`` when it is given."""
+    shape = _SHAPES[gripper.model]
+    if gripper.body is None:
+        return shape
+    return dataclasses.replace(shape, body=(float(gripper.body[0]), float(gripper.body[1])))
 
 
 def held_size(kind: str, library: ComponentLibrary) -> np.ndarray:
