@@ -170,3 +170,14 @@ def test_turn_angles_follow_the_tables_profile(start, delta, speed, acceleration
     if abs(delta) > 1e-6:
         rate = np.abs(np.diff(turn_angles(start, end, t, duration, table)) / np.diff(t))
         assert rate.max() <= speed * (1 + 1e-6)
+
+
+def test_the_last_panel_of_a_stack_and_the_refill_after_it_are_placed():
+    """Two panels a stack: the second is its last (on the stand), the third needs a refill."""
+    plan = block_plan(3, 1, 1, top_panels=True, cell=Cell(s1_count=2))
+    report = t2a.check_plan(plan)
+    assert report.ok, report.summary()
+    assert [c.refill for c in report.components] == [False] * 5 + [True]
+    sim = simulate(plan, report, settle=0.0)
+    assert sim.ok, sim.message
+    assert all(c.placed and c.position_error < 0.005 for c in sim.components)

@@ -108,7 +108,9 @@ def _robot_urdf(cell: Cell) -> str:
 class _World:
     """One PyBullet world for one run."""
 
-    def __init__(self, plan: AssemblyPlan, cell: Cell, dt: float, folder: Path) -> None:
+    def __init__(
+        self, plan: AssemblyPlan, cell: Cell, dt: float, folder: Path, clearance: float
+    ) -> None:
         import pybullet
         from pybullet_utils.bullet_client import BulletClient
 
@@ -121,7 +123,7 @@ class _World:
         p.setTimeStep(dt)
         p.setPhysicsEngineParameter(numSolverIterations=50)
         self.plan, self.cell, self.lib = plan, cell, plan.library
-        self.clearance = 0.0005  # m per side
+        self.clearance = clearance  # m per side, the check's margin: flush parts keep its gap
         urdf = folder / "robot.urdf"
         urdf.write_text(_robot_urdf(cell))
         # base_link = Base turned by π about z (see t2a.robot.urdf)
@@ -204,17 +206,19 @@ class _World:
         return body
 
     def set_stack(self, picked: int) -> None:
-        """The S1 stack below its current top panel (static)."""
+        """The S1 stack and its stand below the current top panel, down to the floor (static).
+
+        The floor is the plate's underside; the last panel of a stack rests on the stand.
+        """
         p, cell, lib = self.p, self.cell, self.lib
         if self.stack is not None:
             p.removeBody(self.stack)
             self.stack = None
-        left = cell.s1_count - picked - 1
-        if left <= 0:
-            return
         s1 = pose_to_matrix(cell.s1_pose)
-        h = left * lib.panel_thickness
         top = s1[2, 3] - picked * lib.panel_thickness - lib.panel_thickness / 2
+        h = top + cell.plate_thickness
+        if h <= 1e-6:
+            return
         w, d = lib.panel_size
         self.stack = self.static_box(
             [s1[0, 3], s1[1, 3], top - h / 2], s1[:3, :3], [w, d, h], (0.3, 0.4, 0.8, 1)
@@ -347,7 +351,7 @@ def simulate(
     frame_files: list[str] = []
     results: dict[int, dict[str, Any]] = {}
     with tempfile.TemporaryDirectory(prefix="t2a_pybullet_") as tmp:
-        world = _World(plan, cell, dt, Path(tmp))
+        world = _World(plan, cell, dt, Path(tmp), clearance=max(report.margin, 0.0005))
         p = world.p
         placed: dict[int, int] = {}
         held: int | None = None
