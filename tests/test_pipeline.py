@@ -133,6 +133,10 @@ def test_report_is_self_contained(chair, tmp_path):
         "Stage timings",
     ):
         assert words in html
+    # the chair is built with a few turns of the table: the operator is told what it needs
+    assert any(seg.kind == "turn" for seg in chair.feasibility.segments())
+    assert "The program turns the turntable" in html and "output integer register 24" in html
+    assert "S1 panel stack runs empty" not in html  # 60 panels: one stack is enough
 
 
 @pytest.mark.slow

@@ -140,7 +140,22 @@ def _robot_section(design: Design) -> str:
         return "<p class='muted'>The robot check was not run.</p>"
     text = f.summary()
     verdict = _verdict(f.ok, "the UR20 can build it", "the UR20 cannot build it as planned")
-    return f"<p>{verdict}</p><pre>{_e(text)}</pre>"
+    out = f"<p>{verdict}</p><pre>{_e(text)}</pre>"
+    cell = design.options.cell
+    if cell.turntable is not None and any(s.kind == "turn" for s in f.segments()):
+        t = cell.turntable
+        out += (
+            "<p>The program turns the turntable: a PLC or the table's controller must answer "
+            f"its handshake (target on output integer register {t.angle_register}, request on "
+            f"output boolean register {t.request_register}, in position on input boolean "
+            f"register {t.done_register}).</p>"
+        )
+    if cell.s1_refill_input is not None and any(c.refill for c in f.components):
+        out += (
+            "<p>The S1 panel stack runs empty: the program waits for the operator to refill it "
+            f"and press the button on digital input {cell.s1_refill_input}.</p>"
+        )
+    return out
 
 
 def render_report(design: Design, folder: Path) -> str:
