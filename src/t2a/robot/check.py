@@ -358,14 +358,11 @@ class _Checker:
                 result, q = self._attempt(i, comp, q_prev, picked, None, None, angle)
                 if result.ok:
                     return result, q
-                bad = result.failure()
             else:
-                result, bad = self._fail_from(i, comp, fail), None
+                result = self._fail_from(i, comp, fail)
             first = first or result
-            if bad is None:
-                if fail is not None and fail.reachable:
-                    retry.append(angle)
-            elif bad.step in ("pre_place", "place", "retreat") and bad.reachable:
+            bad = result.failure()
+            if bad is not None and bad.step in ("pre_place", "place", "retreat") and bad.reachable:
                 retry.append(angle)
         assert first is not None
         if comp.kind == "panel" and max(self.max_shift, self.max_tilt) > 0:
@@ -479,9 +476,10 @@ class _Checker:
         free of collisions with the structure turned to ``angle``. A collision is
         named for the solution closest to ``q_ref`` (joints, rad).
         """
-        target = table_turn(angle) @ pose_to_matrix(comp.pose)
+        turn = table_turn(angle)
+        target = turn @ pose_to_matrix(comp.pose)
         back = np.eye(4)
-        back[:3, 3] = -(target[:3, :3] @ self._approach_local(comp)) * self.cell.safe_height
+        back[:3, 3] = -(turn[:3, :3] @ comp.approach) * self.cell.safe_height
         home = np.asarray(self.cell.home_q, float)
         first: _Fail | None = None
         for shift, tilt, k in grasps:
@@ -514,10 +512,6 @@ class _Checker:
             else:
                 return None
         return first
-
-    def _approach_local(self, comp: Component) -> np.ndarray:
-        """The component's approach direction in its own frame (it turns with the table)."""
-        return pose_to_matrix(comp.pose)[:3, :3].T @ np.asarray(comp.approach, float)
 
     def _attempt(
         self,

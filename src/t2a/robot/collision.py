@@ -314,10 +314,18 @@ class CollisionScene:
         Leaves the scene at ``end``.
         """
         self._state = None  # the table moves outside set_state
-        placed = [k for k, idx in enumerate(self._components) if self._active[idx]]
-        if not placed or start == end:
+        try:
+            return self._sweep_hits(np.asarray(q, float), start, end, resolution)
+        finally:
             self._set_table(end)
             self._refresh()
+
+    def _sweep_hits(
+        self, q: np.ndarray, start: float, end: float, resolution: float
+    ) -> list[Contact]:
+        """`turn_collisions` without restoring the table (it may stop at a sampled angle)."""
+        placed = [k for k, idx in enumerate(self._components) if self._active[idx]]
+        if not placed or start == end:
             return []
         poses = np.array([self._component_poses[k] for k in placed])
         half = np.array([self._component_half[k] for k in placed])
@@ -331,7 +339,7 @@ class CollisionScene:
             float((centre[:, 2] + ext[:, 2]).max()),
         )
         to_build = np.linalg.inv(self.world_build)
-        spheres = self._sphere_centres(np.asarray(q, float)) @ to_build[:3, :3].T + to_build[:3, 3]
+        spheres = self._sphere_centres(q) @ to_build[:3, :3].T + to_build[:3, 3]
         r = self._sphere_radius
         outside = (
             (np.hypot(spheres[:, 0], spheres[:, 1]) - r > radius)
@@ -339,8 +347,6 @@ class CollisionScene:
             | (spheres[:, 2] + r < z_lo)
         )
         if outside.all():
-            self._set_table(end)
-            self._refresh()
             return []
         n = max(2, math.ceil(abs(end - start) * radius / resolution) + 1)
         for angle in np.linspace(start, end, n):
@@ -348,8 +354,6 @@ class CollisionScene:
             self._refresh()
             hits = self.collisions(q)
             if hits:
-                self._set_table(end)
-                self._refresh()
                 return hits
         return []
 
