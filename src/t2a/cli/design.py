@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import shutil
 import sys
 import time
 import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from t2a._files import write_atomic
 from t2a.errors import T2AError
 
 #: Exit code of `t2a run` when the plan is made but the robot cannot build it.
@@ -70,7 +72,12 @@ def add_parser(sub: Any) -> None:
     run.add_argument("--units", help="units of --mesh if not its own (m, cm, mm, inch)")
     run.add_argument("--no-check", action="store_true", help="skip the robot check")
     run.add_argument("--simulate", action="store_true", help="also run the pybullet executor")
-    run.add_argument("--force", action="store_true", help="write program.script even if infeasible")
+    run.add_argument(
+        "--force",
+        action="store_true",
+        help="write program.script even if infeasible, and write the run into a non-empty "
+        "folder that is not a run folder (its files are kept)",
+    )
     run.add_argument("--out", type=Path, help="run folder (default runs/<prompt>)")
     run.add_argument("--json", action="store_true", help="print a machine-readable summary")
     run.set_defaults(func=cmd_run)
@@ -95,7 +102,7 @@ def add_parser(sub: Any) -> None:
     exp = sub.add_parser("export", help="write one of a run's artefacts elsewhere")
     exp.add_argument("folder", type=Path)
     exp.add_argument("--format", required=True, choices=["urscript", "json", "csv", "glb"])
-    exp.add_argument("--to", type=Path, help="destination file (default: print or copy here)")
+    exp.add_argument("--to", type=Path, help="destination file or folder (default: print it)")
     exp.add_argument("--force", action="store_true", help="export URScript of an infeasible plan")
     exp.set_defaults(func=cmd_export)
 
@@ -132,6 +139,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     """`t2a run`."""
     from t2a.models import Cell
     from t2a.pipeline.design import Design
+    from t2a.pipeline.runfolder import check_target
+
+    folder = args.out or Path("runs") / _slug(args.prompt)
+    check_target(folder, force=args.force)  # before minutes of work, not after
 
     options: dict[str, Any] = {
         "seed": args.seed,
@@ -160,8 +171,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             progress.finish()
     for w in caught:
         print(f"t2a: warning: {w.message}", file=sys.stderr)
-    folder = args.out or Path("runs") / _slug(args.prompt)
-    design.save(folder, force_program=args.force)
+    design.save(folder, force_program=args.force, force=args.force)
     if args.simulate:
         _simulate(design, folder, None)
     _report(design, folder, args.json)
@@ -174,20 +184,38 @@ def _load(folder: Path) -> Any:
     return Design.load(folder)
 
 
+def _waiting(holder: int | None) -> None:
+    who = f"t2a process {holder}" if holder else "another t2a process"
+    print(f"t2a: waiting for {who} to finish with this run folder...", file=sys.stderr)
+
+
+@contextmanager
+def _locked(folder: Path) -> Iterator[None]:
+    """Hold the run folder for a read-change-write, so concurrent commands never lose one."""
+    from t2a.pipeline.runlock import lock_run
+
+    if folder.exists() and not folder.is_dir():
+        raise T2AError(f"{folder} is a file, not a run folder; give the run's folder")
+    with lock_run(folder, on_wait=_waiting):
+        yield
+
+
 def cmd_feedback(args: argparse.Namespace) -> int:
     """`t2a feedback DIR TEXT`."""
-    design = _load(args.folder)
-    design.feedback(args.text)
-    design.save(args.folder)
+    with _locked(args.folder):
+        design = _load(args.folder)
+        design.feedback(args.text)
+        design.save(args.folder)
     _report(design, args.folder, args.json)
     return 0
 
 
 def cmd_undo(args: argparse.Namespace) -> int:
     """`t2a undo DIR`."""
-    design = _load(args.folder)
-    design.undo()
-    design.save(args.folder)
+    with _locked(args.folder):
+        design = _load(args.folder)
+        design.undo()
+        design.save(args.folder)
     _report(design, args.folder, args.json)
     return 0
 
@@ -200,8 +228,9 @@ def _simulate(design: Any, folder: Path, gif: Path | None) -> Any:
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     """`t2a simulate DIR`."""
-    design = _load(args.folder)
-    result = _simulate(design, args.folder, args.gif)
+    with _locked(args.folder):
+        design = _load(args.folder)
+        result = _simulate(design, args.folder, args.gif)
     if args.json:
         print(json.dumps(result, indent=2))
     else:
@@ -228,22 +257,26 @@ def cmd_export(args: argparse.Namespace) -> int:
     if not source.exists():
         if args.format != "urscript":
             raise T2AError(f"{source} is missing; re-run the design")
-        design = _load(args.folder)
-        if design.feasible is False and not args.force:
-            raise T2AError(
-                "this plan failed the robot check, so it has no program.script; "
-                "use --force to export it anyway"
-            )
         from t2a.pipeline.program import write_program
 
-        write_program(design, source, force=args.force)
+        with _locked(args.folder):
+            design = _load(args.folder)
+            if design.feasible is False and not args.force:
+                raise T2AError(
+                    "this plan failed the robot check, so it has no program.script; "
+                    "use --force to export it anyway"
+                )
+            write_program(design, source, force=args.force)
     if args.to is None:
         if args.format == "glb":
             print(source)
         else:
             sys.stdout.write(source.read_text(encoding="utf-8"))
         return 0
-    args.to.parent.mkdir(parents=True, exist_ok=True)
-    shutil.copyfile(source, args.to)
-    print(args.to)
+    target = args.to / name if args.to.is_dir() else args.to
+    try:
+        write_atomic(target, source.read_bytes())
+    except OSError as exc:
+        raise T2AError(f"cannot write {target}: {exc.strerror}; choose another --to") from None
+    print(target)
     return 0

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import html
 import shutil
-import tempfile
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
@@ -20,6 +19,7 @@ from typing import Any
 
 from t2a.errors import PromptError, T2AError
 from t2a.models import AssemblyPlan, Assignment, LabeledFaces, Mesh, VoxelGrid
+from t2a.pipeline.logdir import new_log_dir
 from t2a.pipeline.options import DesignOptions
 from t2a.reason.context import Images
 
@@ -84,7 +84,10 @@ class Design:
         self.timings: dict[str, float] = {}
         # labels -> (plan, stability, feasibility): undo and repeated requests reuse them
         self._checked: dict[tuple[int, ...], tuple[Any, Any, Any]] = {}
-        self._log_dir = Path(tempfile.mkdtemp(prefix="t2a-vlm-"))
+        #: (run folder, sha256 of its design.json) of the last save or load, so that a
+        #: save never overwrites a revision another process added meanwhile.
+        self.saved_as: tuple[Path, str] | None = None
+        self._log_dir = new_log_dir()
 
     # --- construction -----------------------------------------------------------------
     @classmethod
@@ -301,11 +304,23 @@ class Design:
         return out
 
     # --- files ---------------------------------------------------------------------------
-    def save(self, folder: str | Path, *, force_program: bool = False) -> Path:
-        """Write the run folder atomically (see `t2a.pipeline.runfolder`)."""
+    def save(
+        self, folder: str | Path, *, force_program: bool = False, force: bool = False
+    ) -> Path:
+        """Write the run folder atomically (see `t2a.pipeline.runfolder`).
+
+        Args:
+            folder: the run folder; files in it that t2a did not write are kept.
+            force_program: write ``program.script`` even when the robot check failed.
+            force: write into a non-empty folder that is not a run folder.
+
+        Raises:
+            RunFolderError: the folder is a file, holds other things (without
+                ``force``), or another process saved it since this design was loaded.
+        """
         from t2a.pipeline.runfolder import save_design
 
-        return save_design(self, Path(folder), force_program=force_program)
+        return save_design(self, Path(folder), force_program=force_program, force=force)
 
     @classmethod
     def load(cls, folder: str | Path) -> Design:

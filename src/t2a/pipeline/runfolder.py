@@ -17,18 +17,19 @@ A run folder holds (see ``docs/pipeline.md``)::
     vlm_log.jsonl    every model exchange (never an API key)
     report.html      what a person reads
 
-The folder is first written under a temporary name beside the target and then
-renamed into place, so a failure never leaves a half-written folder that looks
-whole; an earlier folder of the same name is replaced only once the new one is
-complete.
+A save replaces the folder whole (`t2a.pipeline.runswap`): a failure or a
+killed process never leaves a half-written folder that looks whole, files a
+user added to the folder are kept, and one writer at a time holds the folder's
+lock (`t2a.pipeline.runlock`). A folder that is not empty and not a run folder
+is refused unless ``force``. Everything read back is checked: paths must stay
+inside the folder and every field must have its type.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
-import os
 import shutil
-import tempfile
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -36,12 +37,27 @@ from t2a.errors import RunFolderError, T2AError
 from t2a.models import LabeledFaces, VoxelGrid
 from t2a.pipeline.meshfile import mesh_from_glb, mesh_to_glb
 from t2a.pipeline.options import DesignOptions
+from t2a.pipeline.runlock import lock_run
+from t2a.pipeline.runswap import (
+    discard_staging,
+    is_t2a_file,
+    new_staging,
+    recover,
+    swap_into_place,
+)
 from t2a.reason.context import Images
 
 if TYPE_CHECKING:
     from t2a.pipeline.design import Design
 
-__all__ = ["FORMAT", "FORMAT_VERSION", "load_design", "save_design"]
+__all__ = [
+    "FORMAT",
+    "FORMAT_VERSION",
+    "check_target",
+    "is_run_folder",
+    "load_design",
+    "save_design",
+]
 
 FORMAT = "t2a-run"
 FORMAT_VERSION = 1
@@ -79,16 +95,25 @@ def _design_json(design: Design, label_files: list[str]) -> dict[str, Any]:
     }
 
 
-def save_design(design: Design, folder: Path, *, force_program: bool = False) -> Path:
-    """Write ``design`` into ``folder`` (created or replaced as a whole).
+def save_design(
+    design: Design, folder: Path, *, force_program: bool = False, force: bool = False
+) -> Path:
+    """Write ``design`` into ``folder`` (created, or replaced as a whole).
 
     Args:
         design: a design that ran at least through planning.
         folder: the run folder.
         force_program: write ``program.script`` even when the robot check failed.
+        force: also write into a folder that is not empty and not a run folder
+            (its files are kept).
 
     Returns:
         The folder.
+
+    Raises:
+        RunFolderError: ``folder`` is a file, a folder of other things (without
+            ``force``), busy, or was changed by someone else since ``design``
+            was loaded from it.
     """
     from t2a.assembly.export import export_plan
     from t2a.pipeline.program import write_program
@@ -96,75 +121,163 @@ def save_design(design: Design, folder: Path, *, force_program: bool = False) ->
 
     if design.grid is None or design.faces is None or design.plan is None:
         raise RunFolderError("this design has not been planned yet; nothing to save")
-    folder = folder.resolve()
-    folder.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{folder.name}.", dir=folder.parent))
-    try:
-        assert design.mesh is not None
-        (staging / "mesh.glb").write_bytes(mesh_to_glb(design.mesh))
-        label_files: list[str] = []
-        if design.images is not None:
-            (staging / "view.png").write_bytes(design.images.view)
-            names = (
-                design.images.label_views.views
-                if design.images.label_views is not None
-                else tuple(str(i) for i in range(len(design.images.labels)))
-            )
-            for i, (png, view) in enumerate(zip(design.images.labels, names)):
-                label_files.append(_label_file(i, view))
-                (staging / label_files[-1]).write_bytes(png)
-        export_plan(design.plan, staging, picture=True)
-        if design.feasibility is not None:
-            (staging / "feasibility.json").write_text(
-                design.feasibility.model_dump_json(), encoding="utf-8"
-            )
-        if design.vlm_log.exists():
-            shutil.copyfile(design.vlm_log, staging / "vlm_log.jsonl")
-        if design.feasible or (design.feasible is False and force_program):
-            write_program(design, staging / "program.script", force=force_program)
-        (staging / "design.json").write_text(
-            json.dumps(_design_json(design, label_files), indent=1), encoding="utf-8"
-        )
-        write_report(design, staging)
-        _swap_into_place(staging, folder)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
+    folder = Path(folder).resolve()
+    with lock_run(folder):
+        recover(folder)
+        check_target(folder, force=force)
+        _check_unchanged(design, folder)
+        staging = new_staging(folder)
+        try:
+            assert design.mesh is not None
+            (staging / "mesh.glb").write_bytes(mesh_to_glb(design.mesh))
+            label_files: list[str] = []
+            if design.images is not None:
+                (staging / "view.png").write_bytes(design.images.view)
+                names = (
+                    design.images.label_views.views
+                    if design.images.label_views is not None
+                    else tuple(str(i) for i in range(len(design.images.labels)))
+                )
+                for i, (png, view) in enumerate(zip(design.images.labels, names)):
+                    label_files.append(_label_file(i, view))
+                    (staging / label_files[-1]).write_bytes(png)
+            export_plan(design.plan, staging, picture=True)
+            if design.feasibility is not None:
+                (staging / "feasibility.json").write_text(
+                    design.feasibility.model_dump_json(), encoding="utf-8"
+                )
+            if design.vlm_log.exists():
+                shutil.copyfile(design.vlm_log, staging / "vlm_log.jsonl")
+            if design.feasible or (design.feasible is False and force_program):
+                write_program(design, staging / "program.script", force=force_program)
+            text = json.dumps(_design_json(design, label_files), indent=1)
+            (staging / "design.json").write_text(text, encoding="utf-8")
+            write_report(design, staging)
+            swap_into_place(staging, folder)
+        except BaseException:
+            discard_staging(folder)
+            raise
+    design.saved_as = (folder, _digest(text.encode("utf-8")))
     return folder
 
 
-def _swap_into_place(staging: Path, folder: Path) -> None:
-    os.chmod(staging, 0o755)
-    if folder.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{folder.name}.old.", dir=folder.parent))
-        os.rmdir(old)
-        os.replace(folder, old)
-        os.replace(staging, folder)
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        os.replace(staging, folder)
+def is_run_folder(folder: Path) -> bool:
+    """True when ``folder`` holds a ``design.json`` of a t2a run (of any version)."""
+    try:
+        data = json.loads((folder / "design.json").read_bytes())
+    except (OSError, ValueError):
+        return False
+    return isinstance(data, dict) and data.get("format") == FORMAT
+
+
+def check_target(folder: Path, *, force: bool = False) -> None:
+    """Refuse a save target that would lose something: a file, or a folder of other
+    things (unless ``force``, and even then when it holds files named as t2a's)."""
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise RunFolderError(
+            f"{folder} is a file, not a folder; give a folder for the run (--out DIR)"
+        )
+    if not folder.is_dir() or not any(folder.iterdir()) or is_run_folder(folder):
+        return
+    if not force:
+        raise RunFolderError(
+            f"{folder} is not empty and is not a t2a run folder; t2a will not write into it. "
+            f"Give a new or empty folder, or add the run to this one with --force "
+            f"(force=True): its files are kept"
+        )
+    clash = sorted(p.name for p in folder.iterdir() if is_t2a_file(p.name))
+    if clash:
+        raise RunFolderError(
+            f"{folder} already has files named as t2a's ({', '.join(clash[:5])}) that t2a "
+            f"did not write; move them away or give another folder"
+        )
+
+
+def _digest(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _check_unchanged(design: Design, folder: Path) -> None:
+    """Refuse to overwrite a run someone else saved since ``design`` was read from it."""
+    if design.saved_as is None or design.saved_as[0] != folder:
+        return
+    try:
+        now = _digest((folder / "design.json").read_bytes())
+    except OSError:
+        return
+    if now != design.saved_as[1]:
+        raise RunFolderError(
+            f"{folder} was changed by another t2a process since this design was loaded from "
+            f"it; load it again (Design.load) and repeat the change, so that neither is lost"
+        )
 
 
 def _read_json(path: Path) -> dict[str, Any]:
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        raw = path.read_bytes()
+        data = json.loads(raw.decode("utf-8"))
     except FileNotFoundError:
         raise RunFolderError(
             f"{path.parent} is not a run folder (no design.json); make one with `t2a run`"
+        ) from None
+    except UnicodeDecodeError as exc:
+        raise RunFolderError(
+            f"{path} is not UTF-8 text (byte {exc.start}); re-run the design"
         ) from None
     except json.JSONDecodeError as exc:
         raise RunFolderError(f"{path} is not valid JSON ({exc}); re-run the design") from None
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise RunFolderError(f"{path} is not a t2a run (format {FORMAT!r} expected)")
-    if data.get("format_version", 0) > FORMAT_VERSION:
+    version = data.get("format_version", 0)
+    if not isinstance(version, int) or isinstance(version, bool):
         raise RunFolderError(
-            f"{path} was written by a newer t2a (run format {data['format_version']}); upgrade t2a"
+            f"{path} is damaged (format_version must be an integer, got {version!r}); "
+            f"re-run the design"
+        )
+    if version > FORMAT_VERSION:
+        raise RunFolderError(
+            f"{path} was written by a newer t2a (run format {version}); upgrade t2a"
         )
     return data
 
 
+def _inside(folder: Path, name: Any) -> Path:
+    """``folder / name`` for a plain file name read from design.json; nothing outside."""
+    if not isinstance(name, str) or Path(name).name != name or name in ("", ".", ".."):
+        raise RunFolderError(
+            f"{folder}/design.json names a file {name!r} outside the run folder; "
+            f"a run folder only refers to its own files: re-run the design"
+        )
+    return folder / name
+
+
+def _timings(folder: Path, value: Any) -> dict[str, float]:
+    ok = isinstance(value, dict) and all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) for v in value.values()
+    )
+    if not ok:
+        raise RunFolderError(
+            f"{folder}/design.json is damaged (timings must map stage names to seconds, "
+            f"got {str(value)[:60]!r}); re-run the design"
+        )
+    return {str(k): float(v) for k, v in value.items()}
+
+
 def load_design(cls: type[Design], folder: Path) -> Design:
-    """Read a run folder written by `save_design` (no stage is re-run)."""
+    """Read a run folder written by `save_design` (no stage is re-run).
+
+    A save that was killed part way is finished or undone first (`recover`).
+    """
+    folder = Path(folder).resolve()
+    if folder.exists() and not folder.is_dir():
+        raise RunFolderError(f"{folder} is a file, not a run folder; give the run's folder")
+    with lock_run(folder):
+        recover(folder)
+        return _read_design(cls, folder)
+
+
+def _read_design(cls: type[Design], folder: Path) -> Design:
     import t2a
     from t2a.assembly.export import load_plan
     from t2a.assembly.stability import StabilityReport
@@ -177,10 +290,13 @@ def load_design(cls: type[Design], folder: Path) -> Design:
         design.grid = VoxelGrid.model_validate(data["grid"])
         design.faces = LabeledFaces.model_validate(data["faces"])
         design.history = t2a.History.from_dict(data["history"])
-        design.timings = {k: float(v) for k, v in data.get("timings", {}).items()}
+        design.timings = _timings(folder, data.get("timings", {}))
         design.mesh = mesh_from_glb((folder / "mesh.glb").read_bytes(), source="mesh.glb")
         design.plan = load_plan(folder / "plan.json")
-        labels = tuple((folder / name).read_bytes() for name in data.get("label_files", []))
+        label_files = data.get("label_files", [])
+        if not isinstance(label_files, list):
+            raise RunFolderError(f"{folder}/design.json is damaged (label_files is not a list)")
+        labels = tuple(_inside(folder, name).read_bytes() for name in label_files)
         views = None
         if data.get("label_views") is not None:
             views = LabelViews.model_validate({**data["label_views"], "images": labels})
@@ -192,19 +308,23 @@ def load_design(cls: type[Design], folder: Path) -> Design:
             design.stability = StabilityReport.model_validate(data["stability"])
         if (folder / "feasibility.json").exists():
             design.feasibility = FeasibilityReport.model_validate_json(
-                (folder / "feasibility.json").read_text(encoding="utf-8")
+                (folder / "feasibility.json").read_bytes()
             )
     except FileNotFoundError as exc:
         raise RunFolderError(
             f"{folder} is incomplete: {Path(exc.filename).name} is missing; re-run the design"
         ) from None
-    except (KeyError, ValueError) as exc:
-        if isinstance(exc, T2AError):
-            raise
+    except RunFolderError:
+        raise
+    except T2AError as exc:  # a part that does not parse: say which run it is
+        raise RunFolderError(f"{folder} is damaged ({exc}); re-run the design") from None
+    except (KeyError, ValueError, TypeError, AttributeError) as exc:
+        what = f"no {exc} field" if isinstance(exc, KeyError) else str(exc)
         raise RunFolderError(
-            f"{folder}/design.json is damaged ({exc}); re-run the design"
+            f"{folder}/design.json is damaged ({what[:200]}); re-run the design"
         ) from None
     if (folder / "vlm_log.jsonl").exists():
         shutil.copyfile(folder / "vlm_log.jsonl", design.vlm_log)
+    design.saved_as = (folder, _digest((folder / "design.json").read_bytes()))
     design.remember_checks()
     return design

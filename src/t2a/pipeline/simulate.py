@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 from t2a._files import write_atomic
 from t2a.errors import FeasibilityError
+from t2a.pipeline.runlock import lock_run
 
 if TYPE_CHECKING:
     from t2a.pipeline.design import Design
@@ -37,6 +38,7 @@ def simulate_design(design: Design, folder: Path, *, gif: Path | None = None) ->
         design.plan, design.options.cell, design.feasibility, **options
     )
     result = {"ok": report.ok, "message": report.message, **report.stats}
-    write_atomic(folder / "simulation.json", json.dumps(result, indent=2))
-    write_report(design, folder)
+    with lock_run(folder):
+        write_atomic(folder / "simulation.json", json.dumps(result, indent=2))
+        write_report(design, folder)
     return result
