@@ -219,17 +219,22 @@ def test_the_result_is_always_one_structure_standing_on_the_ground(boxes, mode):
     assert one_structure_on_the_ground(grid)
 
 
-def test_over_budget_says_which_pitch_fits_and_that_pitch_fits():
+@pytest.mark.parametrize("budget", [1000, 5000])  # far over (estimated), just over (counted)
+def test_over_budget_says_which_pitch_and_size_fit_and_they_fit(budget):
     mesh = t2a.normalize(box((1.0, 1.0, 1.0)))
-    with pytest.raises(t2a.DiscretizationError, match="a pitch of about") as info:
-        t2a.voxelize(mesh, 0.05, max_cubes=1000)
-    suggested = float(str(info.value).split("a pitch of about ")[1].split(" m")[0])
+    with pytest.raises(t2a.DiscretizationError, match="with a pitch of at least") as info:
+        t2a.voxelize(mesh, 0.05, max_cubes=budget)
+    text = str(info.value)
+    suggested = float(text.split("a pitch of at least ")[1].split(" m")[0])
     assert suggested > 0.05
-    assert t2a.voxelize(mesh, suggested, max_cubes=1000).count <= 1000
+    assert t2a.voxelize(mesh, suggested, max_cubes=budget).count <= budget
+    across = int(text.split("--cubes ")[1].split(",")[0])
+    smaller = t2a.normalize(box((1.0, 1.0, 1.0)), height=across * 0.05)
+    assert t2a.voxelize(smaller, 0.05, max_cubes=budget).count <= budget
 
 
 def test_a_pitch_far_too_fine_is_refused_before_allocating():
-    with pytest.raises(t2a.DiscretizationError, match="use a pitch of at least"):
+    with pytest.raises(t2a.DiscretizationError, match="with a pitch of at least"):
         t2a.voxelize(t2a.normalize(box((1.0, 1.0, 1.0))), 1e-4, max_cubes=None)
 
 

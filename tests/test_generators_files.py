@@ -155,7 +155,7 @@ def test_empty_and_garbage_files(tmp_path):
         load_mesh(empty)
     garbage = tmp_path / "garbage.glb"
     garbage.write_bytes(b"\x00\x01 this is not a mesh" * 10)
-    with pytest.raises(t2a.MeshError, match="not a readable GLB"):
+    with pytest.raises(t2a.MeshError, match="could not be parsed as GLB"):
         load_mesh(garbage)
     points = tmp_path / "points.ply"
     trimesh.PointCloud(np.random.default_rng(0).random((20, 3))).export(points)
@@ -175,5 +175,6 @@ def test_open_and_multi_body_meshes_are_accepted(tmp_path):
                             [[0, 1, 2], [3, 4, 5]])  # fmt: skip
     path = tmp_path / "sheets.obj"
     sheet.export(path)
-    mesh = load_mesh(path)
+    with pytest.warns(t2a.T2AWarning, match="only 2 triangles"):  # accepted, with a word
+        mesh = load_mesh(path)
     assert len(mesh.faces) == 2

@@ -161,9 +161,9 @@ def test_empty_panel_stack_is_reported():
 
 
 def test_home_outside_the_limits_is_an_error():
-    cell = Cell(home_q=[0, 0, 4.0, 0, 0, 0])
-    with pytest.raises(t2a.FeasibilityError, match="home"):
-        check_plan(block_plan(1, 1, 1, top_panels=False, cell=cell))
+    # refused when the cell is made (and again in any plan that holds it), not at the check
+    with pytest.raises(ValueError, match="home_q joint 3 is 4 rad, outside the ur20 limits"):
+        Cell(home_q=[0, 0, 4.0, 0, 0, 0])
 
 
 def test_speed_scales_the_build_time():

@@ -7,7 +7,11 @@ command line turns any of them into one line on stderr and exit code 2.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+import reprlib
+from collections.abc import Callable, Iterable
+from typing import Any
+
+from pydantic import ValidationError
 
 __all__ = [
     "AssignmentError",
@@ -24,10 +28,17 @@ __all__ = [
     "ProviderError",
     "RenderError",
     "RunFolderError",
+    "StageError",
     "T2AError",
     "T2AWarning",
     "UnknownBackendError",
+    "one_line",
+    "short_repr",
+    "validation_summary",
 ]
+
+#: How long a foreign exception's message may be in a `StageError` (characters).
+FOREIGN_LIMIT = 300
 
 
 class T2AError(Exception):
@@ -41,26 +52,31 @@ class PluginError(T2AError):
 class UnknownBackendError(PluginError, LookupError):
     """No backend of this kind has this name; the message lists the names that exist."""
 
-    def __init__(self, kind: str, name: str, known: Iterable[str]) -> None:
+    def __init__(
+        self, kind: str, name: str, known: Iterable[str], broken: Iterable[str] = ()
+    ) -> None:
         self.kind = kind
         self.name = name
         self.known = sorted(known)
         names = ", ".join(self.known) if self.known else "(none registered)"
+        suspects = "; ".join(broken)
+        maybe = f"It may belong to a plugin that is broken: {suspects}. " if suspects else ""
         super().__init__(
-            f"unknown {kind} {name!r}; known {kind}s: {names}. "
+            f"unknown {kind} {name!r}; known {kind}s: {names}. {maybe}"
             f"Run `t2a plugins` to see every backend and where it comes from."
         )
 
 
 class BackendClashError(PluginError):
-    """Two backends of one kind were registered under one name."""
+    """Two (or more) backends of one kind were registered under one name."""
 
-    def __init__(self, kind: str, name: str, first: str, second: str) -> None:
+    def __init__(self, kind: str, name: str, *origins: str) -> None:
         self.kind = kind
         self.name = name
-        self.origins = (first, second)
+        self.origins = origins
+        count = "two" if len(origins) == 2 else str(len(origins))
         super().__init__(
-            f"two {kind}s are named {name!r}: one from {first}, one from {second}. "
+            f"{count} {kind}s are named {name!r}: one from {', one from '.join(origins)}. "
             f"Uninstall one of them, or restrict entry-point plugins with T2A_PLUGINS."
         )
 
@@ -113,5 +129,73 @@ class RunFolderError(T2AError):
     """A run folder is missing, incomplete, or from an incompatible version."""
 
 
+class StageError(T2AError):
+    """A stage failed; ``stage`` names it and the cause is chained.
+
+    ``backend`` is set when a backend's own code raised something that is not a
+    `T2AError` (a plugin's ``ValueError``, a pydantic ``ValidationError``): it
+    names the backend and where it came from, e.g. ``"generator 'cone' (from
+    t2a-cone 1.0)"``. The message is one line (`one_line`).
+    """
+
+    def __init__(self, stage: str, cause: BaseException, backend: str | None = None) -> None:
+        self.stage = stage
+        self.backend = backend
+        raised = "" if backend is None else f"{backend} raised "
+        super().__init__(f"stage {stage!r} failed: {raised}{one_line(cause)}")
+
+
 class T2AWarning(UserWarning):
     """Something worth a person's attention that did not stop the stage (islands dropped...)."""
+
+
+_REPR = reprlib.Repr()
+_REPR.maxstring = _REPR.maxother = 50
+
+
+def short_repr(value: Any, limit: int = 60) -> str:
+    """``repr(value)`` on one line of at most ``limit`` characters; an array says its shape."""
+    shape, dtype = getattr(value, "shape", None), getattr(value, "dtype", None)
+    if isinstance(shape, tuple) and dtype is not None:
+        return f"{type(value).__name__} of shape {shape}, {dtype}"
+    return _cut(" ".join(_REPR.repr(value).split()), limit)
+
+
+def validation_summary(
+    exc: ValidationError,
+    *,
+    what: str | None = None,
+    field: Callable[[tuple[int | str, ...]], str] | None = None,
+) -> str:
+    """One line for an invalid model: ``invalid <what>: <field>: <problem> (got <value>); ...``.
+
+    ``what`` defaults to the model's name, ``field`` (how a location is shown) to
+    the dotted path; values are shown short (`short_repr`), never as whole arrays.
+    """
+    problems = []
+    for error in exc.errors():
+        loc = field(error["loc"]) if field else ".".join(map(str, error["loc"]))
+        given = error.get("input")
+        shown = "" if isinstance(given, (dict, list)) else f" (got {short_repr(given)})"
+        msg = error["msg"].removeprefix("Value error, ")
+        problems.append(f"{loc or 'value'}: {msg[:1].lower()}{msg[1:]}{shown}")
+    return f"invalid {what or exc.title}: " + "; ".join(problems)
+
+
+def one_line(exc: BaseException, limit: int = FOREIGN_LIMIT) -> str:
+    """What ``exc`` says, on one line.
+
+    A `T2AError` keeps its whole message (it was written for people). Anything
+    else starts with its type and is cut to ``limit`` characters
+    (``ValueError: ...``); a ``ValidationError`` is summarized by
+    `validation_summary`.
+    """
+    text = validation_summary(exc) if isinstance(exc, ValidationError) else str(exc)
+    text = " ".join(text.split()) or "(no message)"
+    if isinstance(exc, T2AError):
+        return text
+    return _cut(f"{type(exc).__name__}: {text}", limit)
+
+
+def _cut(text: str, limit: int) -> str:
+    return text if len(text) <= limit else text[: limit - 3].rstrip() + "..."

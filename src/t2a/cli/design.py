@@ -50,19 +50,92 @@ class _Progress:
 
 
 def _slug(text: str) -> str:
+    from t2a._text import clean_text
+    from t2a.errors import PromptError
+
+    text = clean_text(text, what="prompt", error=PromptError)
     words = "".join(ch.lower() if ch.isalnum() else " " for ch in text).split()
     return "-".join(words[:6]) or "design"
 
 
+#: ``t2a run`` flags whose help lists the installed backends: flag dest -> backend kind.
+_BACKEND_FLAGS = {"generator": "generator", "assigner": "assigner", "vlm": "vlm"}
+
+
+def _installed(kind: str) -> str | None:
+    """The names of the installed backends of ``kind``, plugins included; None if listing
+    fails (a broken plugin must not break ``--help``)."""
+    try:
+        from t2a.plugins import list_backends
+
+        names = [info.name for info in list_backends(kind)]
+    except Exception:
+        return None
+    return ", ".join(names) or None
+
+
+class _RunHelp(argparse.HelpFormatter):
+    """Help of `t2a run`: the backend flags list what is installed.
+
+    Listing loads every plugin, so it happens only when this help is shown,
+    never when the parser is built (``t2a --help`` and every command stay fast).
+    """
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = super()._get_help_string(action) or ""
+        kind = _BACKEND_FLAGS.get(action.dest)
+        if kind is None:
+            return text
+        names = _installed(kind)
+        listed = f"installed: {names}" if names else "`t2a plugins` lists them"
+        return f"{text} ({listed.replace('%', '%%')})"
+
+
+def _key_values(flag: str, items: list[str] | None) -> dict[str, Any]:
+    """``KEY=VALUE`` strings as a dict; a VALUE that parses as JSON (3, 0.5, true, null,
+    "text", [1, 2]) is that value, any other is the string. A later KEY wins."""
+    out: dict[str, Any] = {}
+    for item in items or ():
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise T2AError(f"{flag} {item!r} is not KEY=VALUE; e.g. {flag} seed=3")
+        try:
+            out[key] = json.loads(text, parse_constant=_no_constant)
+        except ValueError:
+            out[key] = text
+    return out
+
+
+def _no_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not a JSON number")  # NaN and Infinity stay strings
+
+
 def add_parser(sub: Any) -> None:
     """Register the design commands."""
-    run = sub.add_parser("run", help="the main job: a sentence to a checked robot plan")
+    run = sub.add_parser(
+        "run", help="the main job: a sentence to a checked robot plan", formatter_class=_RunHelp
+    )
     run.add_argument("prompt", help='what to build, e.g. "make me a chair"')
     run.add_argument("--mesh", type=Path, help="use this mesh file instead of generating")
-    run.add_argument("--generator", default="parametric")
+    run.add_argument("--generator", default="parametric", help="generator of the mesh")
+    run.add_argument(
+        "--generator-option",
+        action="append",
+        metavar="KEY=VALUE",
+        help="an option of the generator, repeatable (e.g. sections=64); VALUE is read as "
+        "JSON when it parses (numbers, true, false), else as text",
+    )
     run.add_argument("--seed", type=int, default=0)
-    run.add_argument("--assigner", default="heuristic", help="heuristic, vlm, rule, random")
-    run.add_argument("--vlm", help="VLM provider for --assigner vlm (gemini, openai, ...)")
+    run.add_argument("--assigner", default="heuristic", help="who picks the panels")
+    run.add_argument(
+        "--assigner-option",
+        action="append",
+        metavar="KEY=VALUE",
+        help="an option of the assigner, repeatable (e.g. seed=3 for random); VALUE as for "
+        "--generator-option",
+    )
+    run.add_argument("--vlm", help="VLM provider for --assigner vlm")
     run.add_argument("--model", help="model name for the provider")
     run.add_argument("--pitch", type=float, help="cube edge in metres (default 0.10)")
     run.add_argument("--cubes", type=int, default=10, help="cubes across the largest extent")
@@ -153,11 +226,15 @@ def cmd_run(args: argparse.Namespace) -> int:
     for key in ("vlm", "model", "pitch", "height", "up", "units"):
         if getattr(args, key) is not None:
             options[key] = getattr(args, key)
+    generator_options = _key_values("--generator-option", args.generator_option)
+    if generator_options and args.mesh is not None:
+        raise T2AError("--generator-option has no effect with --mesh: no generator runs")
+    if generator_options:
+        options["generator_options"] = generator_options
+    if args.assigner_option:
+        options["assigner_options"] = _key_values("--assigner-option", args.assigner_option)
     if args.cell is not None:
-        try:
-            options["cell"] = Cell.model_validate_json(args.cell.read_text(encoding="utf-8"))
-        except OSError as exc:
-            raise T2AError(f"cannot read the cell file {args.cell}: {exc.strerror}") from None
+        options["cell"] = Cell.from_file(args.cell)
     progress = _Progress(quiet=args.json)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

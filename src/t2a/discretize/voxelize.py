@@ -2,6 +2,9 @@
 
 The occupancy rule (documented in ``docs/discretize.md``):
 
+0. With a cube budget, the count is estimated from the mesh's area, volume
+   and bounding box first (`t2a.discretize.budget`): a mesh far over the
+   budget is refused before any grid is made, with a size or pitch that fits.
 1. The grid is placed by `t2a.discretize.placement` (bottom layer on the
    mesh's lowest point, centred in x and y on the bounding box centre).
 2. Every cell the surface passes through is occupied (dense vectorized surface
@@ -26,6 +29,7 @@ import numpy as np
 from scipy import ndimage
 
 from t2a.discretize.bridges import bridge_edges
+from t2a.discretize.budget import ADVICE, MARGIN, Estimate, over_budget
 from t2a.discretize.convert import as_mesh, triangles
 from t2a.discretize.islands import IslandMode, resolve_islands
 from t2a.discretize.occupancy import surface_cells
@@ -80,7 +84,8 @@ def voxelize(
         MeshError: empty mesh, all faces degenerate, non-finite vertices.
         DiscretizationError: bad pitch or options, a mesh not in the build
             frame, a pitch larger than the object in every dimension, no cube,
-            or more cubes than ``max_cubes`` (the message says which pitch fits).
+            or more cubes than ``max_cubes`` (refused before the grid is made when
+            the estimate is far over; the message says what size or pitch fits).
     """
     m = as_mesh(mesh)
     pitch = _check_pitch(pitch)
@@ -107,14 +112,11 @@ def voxelize(
             f"use a pitch of at most {extent.max():.3g} m, or scale the mesh up "
             "(t2a.normalize(mesh, height=...))"
         )
+    estimate = Estimate(tris, pitch)
+    across = float(extent.max()) / pitch
+    size = f"{across:.0f} cubes across, {extent[0]:.3g} × {extent[1]:.3g} × {extent[2]:.3g} m"
+    _refuse_early(estimate, max_cubes, size)
     placement = place_grid(lo, hi, pitch)
-    if placement.cells > MAX_GRID_CELLS:
-        fit = _nice_up(pitch * (placement.cells / MAX_GRID_CELLS) ** (1 / 3))
-        raise DiscretizationError(
-            f"a pitch of {pitch:g} m needs a grid of {' × '.join(map(str, placement.shape))} "
-            f"cells for this {extent[0]:.3g} × {extent[1]:.3g} × {extent[2]:.3g} m object, "
-            f"more than the {MAX_GRID_CELLS} t2a allocates; use a pitch of at least {fit:g} m"
-        )
 
     face_part = None if m.face_part is None else m.face_part[tris.keep]
     n_parts = len(m.part_names) if face_part is not None and (face_part >= 0).any() else 0
@@ -134,10 +136,10 @@ def voxelize(
 
     count = int(occupancy.sum())
     if max_cubes is not None and count > max_cubes:
-        fit = _nice_up(pitch * math.sqrt(count / max_cubes))
+        scale = estimate.fitting_scale(ADVICE * max_cubes, count=count)
         raise DiscretizationError(
-            f"the mesh becomes {count} cubes at a pitch of {pitch:g} m, over the budget of "
-            f"{max_cubes}; a pitch of about {fit:g} m fits (or raise max_cubes)"
+            f"the mesh becomes {count} cubes at a pitch of {pitch:g} m ({size}), over the "
+            f"budget of {max_cubes}; {over_budget(estimate, scale)}; or raise max_cubes"
         )
 
     voxel_part = None
@@ -173,6 +175,26 @@ def _check_pitch(pitch: Any) -> float:
     return value
 
 
+def _refuse_early(estimate: Estimate, max_cubes: int | None, size: str) -> None:
+    """Refuse, before any grid is made, a mesh far over the budget or the grid limit."""
+    pitch = estimate.pitch
+    if max_cubes is not None:
+        limit = MARGIN * max_cubes
+        if estimate.box_cells() > limit and estimate.cubes() > limit:
+            fit = over_budget(estimate, estimate.fitting_scale(ADVICE * max_cubes))
+            raise DiscretizationError(
+                f"the mesh would become about {_round2(estimate.cubes()):,.0f} cubes at a "
+                f"pitch of {pitch:g} m ({size}), far over the budget of {max_cubes}; {fit}; "
+                f"or raise max_cubes"
+            )
+    if estimate.box_cells() > MAX_GRID_CELLS:
+        fit = over_budget(estimate, estimate.fitting_scale(MAX_GRID_CELLS, box=True))
+        raise DiscretizationError(
+            f"a pitch of {pitch:g} m needs a grid of about {_round2(estimate.box_cells()):.3g} "
+            f"cells for this object ({size}), more than the {MAX_GRID_CELLS} t2a allocates; {fit}"
+        )
+
+
 def _spread_parts(part: np.ndarray, occupancy: np.ndarray) -> np.ndarray:
     """Per-cell parts: sampled cells keep theirs, others take their nearest named cell's."""
     out = np.where(occupancy, part, -1).astype(np.int16)
@@ -198,10 +220,8 @@ def _occupied_box(occupancy: np.ndarray) -> tuple[list[int], list[int]]:
     return lo, hi
 
 
-def _nice_up(value: float) -> float:
-    """``value`` rounded up to two significant digits."""
-    if value <= 0:
+def _round2(value: float) -> float:
+    """``value`` rounded to two significant digits (for "about" counts)."""
+    if value <= 0 or not math.isfinite(value):
         return value
-    digits = 1 - math.floor(math.log10(value))
-    scale = 10.0**digits
-    return math.ceil(value * scale - 1e-9) / scale
+    return float(f"{value:.2g}")

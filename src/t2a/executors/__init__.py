@@ -13,7 +13,12 @@ from t2a.executors.urscript import (
     sanitize_comment,
     urscript_program,
 )
-from t2a.executors.validate import URSCRIPT_FUNCTIONS, check_urscript, validate_urscript
+from t2a.executors.validate import (
+    URSCRIPT_FUNCTIONS,
+    check_motion,
+    check_urscript,
+    validate_urscript,
+)
 
 __all__ = [
     "URSCRIPT_FUNCTIONS",
@@ -21,6 +26,7 @@ __all__ = [
     "ExecutionReport",
     "GripperCalls",
     "TurntableCalls",
+    "check_motion",
     "check_urscript",
     "sanitize_comment",
     "urscript_program",

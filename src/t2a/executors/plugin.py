@@ -2,7 +2,9 @@
 
 Each takes ``(plan, cell, feasibility, **options)``. With no feasibility report
 the plan is checked first (`t2a.check_plan`), so what runs is always what was
-checked.
+checked; a report that is given is refused unless it is the checked motion of
+this plan in this cell (`t2a.executors.validate.check_motion`, run by the
+functions behind every executor).
 """
 
 from __future__ import annotations

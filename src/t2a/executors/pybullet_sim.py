@@ -43,6 +43,7 @@ from scipy.spatial.transform import Rotation
 
 from t2a.errors import ExecutionError
 from t2a.executors.report import ComponentResult, ExecutionReport
+from t2a.executors.validate import check_motion
 from t2a.models import AssemblyPlan, Cell, ComponentLibrary
 from t2a.robot.collision import inside_corners, table_turn
 from t2a.robot.gripper import gripper_shape, held_size
@@ -328,9 +329,12 @@ def simulate(
         cell frame, m, after settling) and ``final_errors`` (index -> m).
 
     Raises:
+        FeasibilityError: the report is not the checked motion of ``plan`` in ``cell``
+            (`t2a.executors.validate.check_motion`).
         ExecutionError: the report turns the table and ``cell`` has no turntable.
     """
     cell = cell or plan.cell
+    check_motion(plan, report, cell)
     lib = plan.library
     if cell.turntable is None and any(s.kind == "turn" for s in report.segments()):
         raise ExecutionError(

@@ -24,6 +24,7 @@ from t2a.executors.urscript import (
     turntable_script,
     uses_turntable,
 )
+from t2a.executors.validate import check_motion
 from t2a.models import AssemblyPlan, Cell
 from t2a.robot.report import FeasibilityReport
 
@@ -83,6 +84,7 @@ def run_rtde(
             "refusing to drive the robot with an infeasible plan:\n" + report.summary()
         )
     cell = cell or plan.cell
+    check_motion(plan, report, cell)
     gripper = gripper or GripperCalls()
     table_calls = turntable or TurntableCalls()
     use_table = uses_turntable(report, cell)

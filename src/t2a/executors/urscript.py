@@ -16,7 +16,9 @@ table to 0 before any motion and to each checked angle at the report's
 ``"turn"`` segments. The table is assumed at 0 when the program starts.
 
 Text from a person or a model (the prompt, part names, notes) only ever
-appears in comments, after `sanitize_comment`.
+appears in comments, after `sanitize_comment`. Before anything is written the
+report is checked against the plan, the cell and the joint limits
+(`t2a.executors.validate.check_motion`).
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from t2a.errors import ExecutionError
+from t2a.executors.validate import check_motion
 from t2a.models import AssemblyPlan, Cell, Turntable
 from t2a.robot.gripper import gripper_shape
 from t2a.robot.kinematics import pose_to_matrix
@@ -271,6 +274,9 @@ def urscript_program(
         acceleration: ``movej`` acceleration (rad/s²); default the slowest joint's.
 
     Raises:
+        FeasibilityError: the report is not the checked motion of ``plan`` in
+            ``cell``, or leaves the joint limits or the cell
+            (`t2a.executors.validate.check_motion`).
         ExecutionError: the report is infeasible and ``force`` is false, the
             name is not a URScript identifier, or the report turns a table the
             cell does not have or was checked at other table angles.
@@ -286,6 +292,7 @@ def urscript_program(
             + report.summary()
             + "\nFix the plan or cell, or pass force=True to skip the failing components."
         )
+    check_motion(plan, report, cell)
     g = cell.gripper
     lib = plan.library
     shape = gripper_shape(g)

@@ -1,7 +1,31 @@
-"""A validator for the URScript t2a writes (and for hand-edited copies of it).
+"""What is checked before anything reaches a robot: the motion, then the program text.
 
-It checks structure, not semantics: one ``def name():`` at column 0, an
-indented body, ``end`` at column 0. Inside the body: one function call per
+`check_motion` runs first, in every function that turns a feasibility report
+into motion (`t2a.executors.urscript_program`, `t2a.executors.rtde.run_rtde`,
+`t2a.executors.pybullet_sim.simulate`, so every executor). It trusts nothing
+in the report that it can check quickly (vectorised, a few milliseconds for
+20,000 segments):
+
+- the report was made for this plan: its ``plan_digest`` is the SHA-256 of the
+  plan's JSON (`t2a.robot.report.plan_digest`); a report without one (an older
+  t2a, or made by hand) is refused too;
+- it was made in this cell: the same robot model, TCP and home;
+- its joint speed limits are within the robot's published ones;
+- every joint value of every segment that will run is within the robot's
+  joint limits, and each segment starts where the one before it ends (the
+  first at home);
+- no segment end puts the TCP or the flange below the plate (z < 0 in the
+  build frame);
+- every ``movel`` target is within reach, where the segment's checked joint
+  values put the TCP.
+
+The first bad segment is named (its index in ``report.segments()``, the
+component, the step, the joint or pose, the value and the limit) in a
+`t2a.FeasibilityError`.
+
+`validate_urscript` then checks the structure of the URScript t2a writes (and
+of hand-edited copies of it), not its semantics: one ``def name():`` at column
+0, an indented body, ``end`` at column 0. Inside the body: one function call per
 line, helper functions ``def name(arg, ...):`` … ``end`` (at the body's top
 level) and ``while <call>:`` / ``while not <call>:`` … ``end`` loops, every
 block closed. Calls go only to known functions: URScript built-ins the
@@ -16,10 +40,18 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
-from t2a.errors import ExecutionError
+import numpy as np
 
-__all__ = ["URSCRIPT_FUNCTIONS", "check_urscript", "validate_urscript"]
+from t2a.errors import ExecutionError, FeasibilityError
+
+if TYPE_CHECKING:
+    from t2a.models import AssemblyPlan, Cell
+    from t2a.robot.params import URParams
+    from t2a.robot.report import FeasibilityReport, Segment
+
+__all__ = ["URSCRIPT_FUNCTIONS", "check_motion", "check_urscript", "validate_urscript"]
 
 #: URScript built-ins a t2a program may call.
 URSCRIPT_FUNCTIONS: frozenset[str] = frozenset(
@@ -232,3 +264,209 @@ def check_urscript(text: str, *, functions: Iterable[str] = ROBOTIQ_FUNCTIONS) -
     problems = validate_urscript(text, functions=functions)
     if problems:
         raise ExecutionError("the URScript program is not valid:\n  " + "\n  ".join(problems[:20]))
+
+
+# --- the motion ---------------------------------------------------------------
+
+_JOINTS = ("shoulder pan", "shoulder lift", "elbow", "wrist 1", "wrist 2", "wrist 3")
+#: joint values this far outside a limit still count as inside (rad), as `URArm.within_limits`
+_LIMIT_TOL = 1e-9
+#: a segment must start this close to where the one before it ends (rad)
+_GAP_TOL = 1e-5
+#: how far below the plate's top (z = 0) a TCP or flange may reach (m): rounding only
+_Z_TOL = 1e-3
+#: a movel target may be this far from the TCP its joint values give (m, rad)
+_POSE_TOL = 1e-3
+_AGAIN = (
+    "the checked motion was changed after the check; re-run the check (t2a.check_plan, or "
+    "`t2a run` the design again) rather than editing feasibility.json"
+)
+
+
+def check_motion(plan: AssemblyPlan, report: FeasibilityReport, cell: Cell | None = None) -> None:
+    """Refuse a report whose motion is not the checked motion of ``plan`` in ``cell``.
+
+    See the module for what is checked. Only the segments a program runs are
+    checked: those of the components that passed, and the way home.
+
+    Raises:
+        FeasibilityError: naming the first problem, and saying to re-run the check.
+    """
+    from t2a.robot.params import ur_params
+    from t2a.robot.report import plan_digest
+
+    cell = cell or plan.cell
+    if report.plan_digest is None:
+        raise FeasibilityError(
+            "this feasibility report does not record which plan it checked (no plan_digest: "
+            "it was written by an older t2a or by hand); re-run the check (t2a.check_plan, or "
+            "`t2a run` the design again) before writing or running a robot program"
+        )
+    digest = plan_digest(plan)
+    if report.plan_digest != digest:
+        raise FeasibilityError(
+            f"this feasibility report was made for another plan (plan digest "
+            f"{report.plan_digest[:12]}..., this plan's is {digest[:12]}...: the plan or "
+            "plan.json changed after the check); re-run the check on this plan"
+        )
+    params = ur_params(cell.robot)
+    if ur_params(report.robot).name != params.name:
+        raise FeasibilityError(
+            f"this feasibility report was checked for a {report.robot.upper()}, but the cell "
+            f"has a {params.name.upper()}; re-run the check in this cell"
+        )
+    for what, mine, theirs in (
+        ("TCP", report.tcp, cell.gripper.tcp),
+        ("home configuration", report.home, cell.home_q),
+    ):
+        if not np.allclose(mine, theirs, rtol=0.0, atol=1e-9):
+            raise FeasibilityError(
+                f"this feasibility report was checked with the {what} "
+                f"{np.round(mine, 4).tolist()}, but the cell's is {np.round(theirs, 4).tolist()}; "
+                "re-run the check in this cell"
+            )
+    home = np.asarray(report.home, float)
+    outside = np.flatnonzero((home < np.asarray(params.lower)) | (home > np.asarray(params.upper)))
+    if outside.size:
+        j = int(outside[0])
+        raise FeasibilityError(
+            f"the home configuration puts the {_JOINTS[j]} joint at {home[j]:.4f} rad, outside "
+            f"the {params.name.upper()} limits [{params.lower[j]:.4f}, {params.upper[j]:.4f}] "
+            "rad; set Cell.home_q within them and re-run the check"
+        )
+    fast = np.flatnonzero(report.limits.velocity > np.asarray(params.velocity) * (1 + 1e-9))
+    if fast.size:
+        j = int(fast[0])
+        raise FeasibilityError(
+            f"the report's speed limit of the {_JOINTS[j]} joint, "
+            f"{report.limits.velocity[j]:.4f} rad/s, is above the {params.name.upper()}'s "
+            f"{params.velocity[j]:.4f} rad/s; {_AGAIN}"
+        )
+    _check_segments(report, cell, params)
+
+
+def _check_segments(report: FeasibilityReport, cell: Cell, params: URParams) -> None:
+    from t2a.robot.kinematics import pose_to_matrix
+
+    run: list[tuple[int, Segment]] = []
+    k = 0
+    for comp in report.components:
+        if comp.ok:
+            run += [(k + i, seg) for i, seg in enumerate(comp.segments)]
+        k += len(comp.segments)
+    run += [(k + i, seg) for i, seg in enumerate(report.final)]
+    if not run:
+        return
+    index = np.array([i for i, _ in run])
+    segs = [seg for _, seg in run]
+    counts = np.array([len(s.path) for s in segs])
+    q = np.concatenate([s.path for s in segs])
+    last = np.cumsum(counts) - 1
+    first = last - counts + 1
+    lower, upper = np.asarray(params.lower), np.asarray(params.upper)
+    problems: dict[int, str] = {}  # position in ``run`` -> message (the first per check)
+
+    out = (q < lower - _LIMIT_TOL) | (q > upper + _LIMIT_TOL)
+    rows = np.flatnonzero(out.any(axis=1))
+    if rows.size:
+        row = int(rows[0])
+        j = int(np.argmax(out[row]))
+        n = int(np.searchsorted(last, row))
+        problems[n] = (
+            f"moves the {_JOINTS[j]} joint to {q[row, j]:.4f} rad, outside the "
+            f"{params.name.upper()} limits [{lower[j]:.4f}, {upper[j]:.4f}] rad"
+        )
+    before = np.vstack([np.asarray(report.home, float)[None], q[last[:-1]]])
+    gaps = np.flatnonzero(np.abs(q[first] - before).max(axis=1) > _GAP_TOL)
+    if gaps.size:
+        n = int(gaps[0])
+        was = "home" if n == 0 else "the end of the move before it"
+        problems.setdefault(
+            n,
+            f"starts at joints {np.round(q[first[n]], 4).tolist()} rad, not at {was} "
+            f"{np.round(before[n], 4).tolist()} rad",
+        )
+    base = pose_to_matrix(cell.base_pose)
+    flange = _tool0(params, q[last])  # (n, 4, 4) in the robot Base frame
+    tcp = flange @ pose_to_matrix(cell.gripper.tcp)
+    lines = np.flatnonzero([s.kind == "line" for s in segs])
+    target = _pose_matrices(np.array([segs[i].tcp_end for i in lines]).reshape(-1, 6))
+    # the lowest of the TCP and the flange at each segment's end, and of each movel target
+    z = np.minimum(tcp[:, :3, 3] @ base[2, :3], flange[:, :3, 3] @ base[2, :3])
+    z[lines] = np.minimum(z[lines], target[:, :3, 3] @ base[2, :3])
+    z += base[2, 3]
+    low = np.flatnonzero(z < -_Z_TOL)
+    if low.size:
+        n = int(low[0])
+        problems.setdefault(n, f"takes the tool to z = {z[n]:.3f} m, below the plate (z = 0)")
+    dp = np.linalg.norm(target[:, :3, 3] - tcp[lines, :3, 3], axis=1)
+    rel = np.einsum("nji,njk->nik", tcp[lines, :3, :3], target[:, :3, :3])
+    angle = np.arccos(np.clip((np.trace(rel, axis1=1, axis2=2) - 1) / 2, -1.0, 1.0))
+    off = np.flatnonzero((dp > _POSE_TOL) | (angle > _POSE_TOL))
+    if off.size:
+        i = int(off[0])
+        n = int(lines[i])
+        problems.setdefault(n, _line_problem(params, cell, segs[n], target[i], dp[i], angle[i]))
+    if problems:
+        n = min(problems)
+        seg = segs[n]
+        who = "the way home" if seg.component < 0 else f"component {seg.component}"
+        raise FeasibilityError(
+            f"segment {int(index[n])} ({seg.kind} '{seg.step}' of {who}) {problems[n]}; {_AGAIN}"
+        )
+
+
+def _line_problem(
+    params: URParams, cell: Cell, seg: Segment, target: np.ndarray, dp: float, angle: float
+) -> str:
+    """Why a movel target is not where its joint values put the TCP: out of reach, or moved."""
+    from t2a.robot.kinematics import analytic_ik, pose_to_matrix
+
+    goal = target @ np.linalg.inv(pose_to_matrix(cell.gripper.tcp))  # tool0 at the target
+    xyz = np.round(seg.tcp_end[:3], 3).tolist()
+    solutions = analytic_ik(params, goal)
+    lower, upper = np.asarray(params.lower), np.asarray(params.upper)
+    if not any(np.all((s >= lower) & (s <= upper)) for s in solutions):
+        dist = float(np.linalg.norm(goal[:3, 3] - np.array([0.0, 0.0, params.d1])))
+        return (
+            f"sends the TCP (movel) to {xyz} m in the robot Base frame, out of the "
+            f"{params.name.upper()}'s reach (the flange would be {dist:.3f} m from the "
+            "shoulder; no joint solution)"
+        )
+    return (
+        f"sends the TCP (movel) to {xyz} m in the robot Base frame, {dp * 1000:.1f} mm and "
+        f"{angle:.4f} rad from where its checked joint values put it"
+    )
+
+
+def _pose_matrices(poses: np.ndarray) -> np.ndarray:
+    """(n, 6) poses (m, rotation vector) to (n, 4, 4) matrices."""
+    from scipy.spatial.transform import Rotation
+
+    out = np.zeros((len(poses), 4, 4))
+    out[:, :3, :3] = Rotation.from_rotvec(poses[:, 3:]).as_matrix()
+    out[:, :3, 3] = poses[:, :3]
+    out[:, 3, 3] = 1.0
+    return out
+
+
+def _tool0(params: URParams, q: np.ndarray) -> np.ndarray:
+    """``tool0`` in the robot Base frame for (n, 6) joint values: (n, 4, 4), by UR's DH table.
+
+    The same kinematics as `t2a.robot.URArm.fk` (they agree to rounding), vectorised.
+    """
+    a = (0.0, params.a2, params.a3, 0.0, 0.0, 0.0)
+    d = (params.d1, 0.0, 0.0, params.d4, params.d5, params.d6)
+    alpha = (np.pi / 2, 0.0, 0.0, np.pi / 2, -np.pi / 2, 0.0)
+    n = len(q)
+    out = np.broadcast_to(np.eye(4), (n, 4, 4)).copy()
+    for i in range(6):
+        ct, st = np.cos(q[:, i]), np.sin(q[:, i])
+        ca, sa = np.cos(alpha[i]), np.sin(alpha[i])
+        link = np.zeros((n, 4, 4))
+        link[:, 0] = np.stack([ct, -st * ca, st * sa, a[i] * ct], axis=1)
+        link[:, 1] = np.stack([st, ct * ca, -ct * sa, a[i] * st], axis=1)
+        link[:, 2, 1:] = (sa, ca, d[i])
+        link[:, 3, 3] = 1.0
+        out = out @ link
+    return out

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from t2a.errors import GeneratorError, PromptError
+from t2a.errors import PromptError
 from t2a.models import Mesh
 from t2a.plugins.registry import get_generator
 
@@ -25,23 +25,21 @@ def generate(prompt: str, generator: str = "parametric", seed: int = 0, **option
 
     Returns:
         The `t2a.Mesh` as the generator made it (``normalize`` turns it z-up
-        metres on the ground).
+        metres on the ground), checked by `t2a.plugins.Generator`: at least one
+        triangle, valid and finite arrays.
 
     Raises:
         PromptError: the prompt is not a str, is empty or cannot be read.
         UnknownBackendError: no generator has that name.
-        GeneratorError: the generator failed or returned something that is not a mesh.
+        GeneratorError: the generator failed or returned something that is not a
+            usable mesh.
+        StageError: the generator's own code raised something that is not a
+            `t2a.T2AError`; the message names the generator, the cause is chained.
     """
     if not isinstance(prompt, str):
         raise PromptError(
             f"the prompt must be text (a str) saying what to make, e.g. 'a chair'; got "
             f"{type(prompt).__name__} {prompt!r:.60}"
         )
-    backend = get_generator(generator)
-    mesh = backend.generate(prompt, seed=seed, **options)
-    if not isinstance(mesh, Mesh):
-        raise GeneratorError(
-            f"generator {generator!r} returned {type(mesh).__name__}, not a t2a.Mesh; "
-            f"its generate() must return t2a.Mesh"
-        )
+    mesh: Mesh = get_generator(generator).generate(prompt, seed=seed, **options)
     return mesh

@@ -11,6 +11,12 @@ The loader does not move, scale or turn the mesh. It records the up axis
 (glTF: +y, by its specification; other formats: +z unless told) and the
 units (glTF: metres; others: as the file says, else metres unless told) so
 that `t2a.normalize` can turn it z-up, metres, on the ground.
+
+A file that cannot be parsed as its format (random bytes, a binary STL
+shorter than its header says, text that holds no vertex) is a `t2a.MeshError`
+naming the file and saying it may be truncated or corrupt. A mesh that loads
+but cannot make a solid (flat, or fewer than four triangles) gets a
+`t2a.T2AWarning` saying what to expect (`t2a.generators.meshcheck`).
 """
 
 from __future__ import annotations
@@ -25,7 +31,9 @@ from typing import Any, get_args
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationError
 
+from t2a._text import label_text
 from t2a.errors import MeshError
+from t2a.generators.meshcheck import check_bytes, no_geometry, warn_degenerate
 from t2a.models import Mesh
 from t2a.models.mesh import Units, UpAxis
 from t2a.plugins.backends import Generator
@@ -117,15 +125,42 @@ def load_mesh(
             f"cannot read {p.name!r}: unknown extension {p.suffix or '(none)'!r}; supported "
             f"formats are {', '.join(SUPPORTED_FORMATS)}. Convert it (e.g. in Blender) first"
         )
+    try:
+        size = p.stat().st_size
+        with p.open("rb") as fh:
+            head = fh.read(1 << 16)
+    except OSError as exc:
+        raise MeshError(f"cannot read {p.name!r}: {exc.strerror or exc}") from None
+    check_bytes(head, size, file_type, repr(label_text(p.name)))
     import trimesh
 
+    name = label_text(p.name)
     try:
-        scene = trimesh.load(str(p), file_type=file_type, force="scene", **_load_args(file_type))
+        if name == p.name:
+            scene = trimesh.load(
+                str(p), file_type=file_type, force="scene", **_load_args(file_type)
+            )
+        else:  # a name that is not UTF-8: trimesh must not see it (it encodes node names)
+            with p.open("rb") as fh:
+                resolver = trimesh.resolvers.FilePathResolver(str(p.parent))
+                scene = trimesh.load(
+                    fh,
+                    file_type=file_type,
+                    resolver=resolver,
+                    force="scene",
+                    **_load_args(file_type),
+                )
     except Exception as exc:  # trimesh raises many kinds on malformed files
-        raise MeshError(
-            f"{p.name!r} is not a readable {file_type.upper()} mesh: {type(exc).__name__}: {exc}"
-        ) from exc
-    return _from_scene(scene, file_type, source=p.name, up=up, units=units, parts=parts)
+        raise MeshError(_unparsable(repr(name), file_type, exc)) from exc
+    return _from_scene(scene, file_type, source=name, up=up, units=units, parts=parts)
+
+
+def _unparsable(name: str, file_type: str, exc: Exception) -> str:
+    kind = file_type.upper()
+    return (
+        f"{name} could not be parsed as {kind} ({type(exc).__name__}: {exc}); the file may "
+        f"be truncated or corrupt, or not in the {kind} format: export it again"
+    )
 
 
 def mesh_from_bytes(
@@ -159,6 +194,7 @@ def mesh_from_bytes(
     if file_type == "glb" and data[:4] != b"glTF":
         head = data[:40].decode("utf-8", "replace")
         raise MeshError(f"the data from {source} is not a GLB file (it starts with {head!r})")
+    check_bytes(data[: 1 << 16], len(data), file_type, f"the data from {source}")
     import trimesh
 
     try:
@@ -166,10 +202,7 @@ def mesh_from_bytes(
             io.BytesIO(data), file_type=file_type, force="scene", **_load_args(file_type)
         )
     except Exception as exc:
-        raise MeshError(
-            f"the data from {source} is not a readable {file_type.upper()} mesh: "
-            f"{type(exc).__name__}: {exc}"
-        ) from exc
+        raise MeshError(_unparsable(f"the data from {source}", file_type, exc)) from exc
     return _from_scene(scene, file_type, source=source, up=up, units=units, parts=parts)
 
 
@@ -221,10 +254,7 @@ def _from_scene(
         groups.append(str(node))
         offset += len(v)
     if not faces:
-        if skipped:
-            kinds = ", ".join(sorted(set(skipped)))
-            raise MeshError(f"{source} holds no triangles (only {kinds}); t2a needs a surface mesh")
-        raise MeshError(f"{source} is empty: it holds no triangles")
+        raise MeshError(no_geometry(source, file_type, sorted(set(skipped))))
     all_v = np.vstack(vertices)
     bad = int((~np.isfinite(all_v)).any(axis=1).sum())
     if bad:
@@ -240,7 +270,7 @@ def _from_scene(
         part_names, group_part = _map_parts(names, parts, source)
         face_part = group_part[face_group]
     try:
-        return Mesh(
+        mesh = Mesh(
             vertices=all_v,
             faces=np.vstack(faces),
             group_names=names,
@@ -253,6 +283,8 @@ def _from_scene(
         )
     except ValidationError as exc:
         raise MeshError(f"{source} is not a valid mesh: {exc.errors()[0]['msg']}") from None
+    warn_degenerate(mesh, source)
+    return mesh
 
 
 def _map_parts(

@@ -22,6 +22,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict
 
+from t2a._text import clean_text
 from t2a.errors import PromptError
 
 __all__ = ["CATEGORIES", "Request", "read_request"]
@@ -591,15 +592,18 @@ def read_request(text: str) -> Request:
         The `Request`: the object category and what the prompt says about it.
 
     Raises:
-        PromptError: the prompt is empty, names no known object, or states an
-            impossible size or count.
+        PromptError: the prompt is empty, is not valid text (a byte that is not
+            UTF-8), names no known object, or states an impossible size or count.
+            Control characters and terminal escape sequences are read as spaces
+            (`t2a._text.clean_text`).
     """
     if not isinstance(text, str):
         raise PromptError(
             f"the prompt must be text (a str) describing the object, e.g. 'a chair'; "
             f"got {type(text).__name__} {text!r:.60}"
         )
-    if not text.strip():
+    text = clean_text(text, what="prompt", error=PromptError)
+    if not text:
         raise PromptError(
             "the prompt is empty; describe the object to build, e.g. 'a chair' or "
             "'a shelf with two tiers'"

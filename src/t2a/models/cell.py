@@ -1,13 +1,23 @@
-"""`Cell`: the robot cell an assembly is built in (robot, plate, sources, gripper)."""
+"""`Cell`: the robot cell an assembly is built in (robot, plate, sources, gripper).
+
+Every number of a cell must be finite (``Infinity`` and ``NaN`` are refused,
+in JSON too), the robot must be a known model and its home configuration
+within that model's joint limits: a cell is checked whole when it is made or
+read (`Cell.from_file`), not at the robot check minutes later.
+"""
 
 from __future__ import annotations
 
+import json
 import math
-from typing import Annotated, Literal
+import os
+from pathlib import Path
+from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import Field, model_validator
+from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
 
+from t2a.errors import T2AError
 from t2a.models._base import Array, T2AModel
 
 __all__ = ["Cell", "Gripper", "Turntable"]
@@ -22,6 +32,8 @@ class Gripper(T2AModel):
     defaults are documented guesses (Hand-E: TCP 0.15 m out of the flange;
     2F-85: 0.175 m). Widths in metres; ``force`` on Robotiq's 0-255 scale.
     """
+
+    model_config = ConfigDict(allow_inf_nan=False)
 
     model: Literal["hand-e", "2f-85"] = "hand-e"
     tcp: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(
@@ -69,6 +81,8 @@ class Turntable(T2AModel):
     register ``done_register``.
     """
 
+    model_config = ConfigDict(allow_inf_nan=False)
+
     radius: float = Field(default=0.6, gt=0, description="the round top's radius, metres")
     step: float = Field(
         default=math.pi / 2, gt=0, le=2 * math.pi, description="angle between stops, rad"
@@ -115,6 +129,8 @@ class Cell(T2AModel):
     only when the arm cannot place a component at the current angle.
     """
 
+    model_config = ConfigDict(allow_inf_nan=False)
+
     robot: str = Field(default="ur20", description="robot model name")
     base_pose: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(
         default=np.array([0.0, -1.05, 0.0, 0.0, 0.0, math.pi / 2]),
@@ -148,9 +164,99 @@ class Cell(T2AModel):
         description="the rotary table under the plate; None for a fixed plate",
     )
 
+    @field_validator("robot")
+    @classmethod
+    def _known_robot(cls, robot: str) -> str:
+        known = _robot_models()
+        if _robot_key(robot) not in known:
+            raise ValueError(
+                f"unknown robot model {robot!r}; known models: {', '.join(sorted(known))}"
+            )
+        return robot
+
     @model_validator(mode="after")
     def _check(self) -> Cell:
         w, d = self.plate_size
         if not (w > 0 and d > 0):
             raise ValueError("plate_size must be two positive lengths in metres")
+        params = _robot_models()[_robot_key(self.robot)]
+        lower, upper = np.asarray(params.lower), np.asarray(params.upper)
+        outside = np.flatnonzero((self.home_q < lower - 1e-9) | (self.home_q > upper + 1e-9))
+        if len(outside):
+            j = int(outside[0])
+            raise ValueError(
+                f"home_q joint {j + 1} is {self.home_q[j]:.4g} rad, outside the {params.name} "
+                f"limits [{lower[j]:.4g}, {upper[j]:.4g}] rad"
+            )
         return self
+
+    @classmethod
+    def from_file(cls, path: str | os.PathLike[str]) -> Cell:
+        """Read a cell from a JSON file (UTF-8, the fields of `Cell`; all optional).
+
+        Raises:
+            T2AError: the file cannot be read, is not UTF-8, is not JSON (or uses
+                ``NaN``/``Infinity``), or is not a valid cell; the one-line
+                message names the file and the field.
+        """
+        p = Path(path)
+        name = f"the cell file {str(p)!r}"
+        try:
+            data = p.read_bytes()
+        except FileNotFoundError:
+            raise T2AError(f"{name} does not exist; check the path") from None
+        except IsADirectoryError:
+            raise T2AError(f"{name} is a folder; give the path of a cell JSON file") from None
+        except OSError as exc:
+            raise T2AError(f"cannot read {name}: {exc.strerror or exc}") from None
+        try:
+            text = data.decode("utf-8-sig")
+        except UnicodeDecodeError as exc:
+            raise T2AError(
+                f"{name} is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+                f"{exc.start}); save it as UTF-8 JSON"
+            ) from None
+        try:
+            raw = json.loads(text, parse_constant=_refuse_constant)
+        except json.JSONDecodeError as exc:
+            raise T2AError(
+                f"{name} is not valid JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}"
+            ) from None
+        except ValueError as exc:
+            raise T2AError(f"{name} is not valid JSON for a cell: {exc}") from None
+        if not isinstance(raw, dict):
+            raise T2AError(
+                f"{name} must hold one JSON object of Cell fields "
+                f'(e.g. {{"robot": "ur20"}}), not a {type(raw).__name__}'
+            )
+        try:
+            return cls.model_validate(raw)
+        except ValidationError as exc:
+            raise T2AError(f"{name} is not a valid cell: {_problems(exc)}") from None
+
+
+def _robot_key(robot: str) -> str:
+    """The robot name as `t2a.robot.ur_params` looks it up."""
+    return robot.lower().replace("-", "").replace("_", "")
+
+
+def _robot_models() -> dict[str, Any]:
+    from t2a.robot.params import UR_MODELS  # here: t2a.robot imports the models
+
+    return UR_MODELS
+
+
+def _refuse_constant(word: str) -> Any:
+    raise ValueError(f"{word} is not a number a cell can hold; give finite numbers")
+
+
+def _problems(exc: ValidationError) -> str:
+    """The problems of an invalid cell on one line: the field, what is wrong, the value."""
+    out = []
+    for error in exc.errors():
+        loc = ".".join(str(part) for part in error["loc"]) or "cell"
+        given = error.get("input")
+        shown = "" if isinstance(given, (dict, list)) else f" (got {given!r})"
+        msg = str(error["msg"]).removeprefix("Value error, ")
+        out.append(f"{loc}: {msg[:1].lower() + msg[1:]}{shown}")
+    return "; ".join(out)

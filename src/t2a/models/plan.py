@@ -6,15 +6,48 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field, model_validator
+from pydantic_core import PydanticCustomError
 
 from t2a.models._base import Array, T2AModel
 from t2a.models.cell import Cell
 from t2a.models.directions import Direction
 from t2a.models.library import ComponentLibrary
 
-__all__ = ["AssemblyPlan", "Component"]
+__all__ = ["PLAN_FORMAT", "PLAN_FORMAT_VERSION", "AssemblyPlan", "Component"]
 
 _TYPE = {"structural": 0, "panel": 1}
+
+#: The ``format`` key of ``plan.json``.
+PLAN_FORMAT = "t2a-plan"
+#: The ``format_version`` of the ``plan.json`` this t2a writes; it reads this one and older.
+PLAN_FORMAT_VERSION = 1
+_FILE_KEYS = frozenset({"C", "T", "S", "format", "format_version"})
+
+
+def _check_format(data: dict[str, Any]) -> None:
+    """Refuse JSON of another format or of a newer version (files without the keys pass:
+    plan.json files written before the keys existed)."""
+    fmt = data.get("format", PLAN_FORMAT)
+    if fmt != PLAN_FORMAT:
+        raise PydanticCustomError(
+            "plan_format",
+            "this is not a t2a plan: its format is {given}, a plan's is {want}",
+            {"given": repr(fmt), "want": repr(PLAN_FORMAT)},
+        )
+    version = data.get("format_version", PLAN_FORMAT_VERSION)
+    if isinstance(version, bool) or not isinstance(version, int) or version < 1:
+        raise PydanticCustomError(
+            "plan_format",
+            "format_version must be a positive integer, got {given}",
+            {"given": repr(version)},
+        )
+    if version > PLAN_FORMAT_VERSION:
+        raise PydanticCustomError(
+            "plan_format",
+            "the plan is {fmt} version {version}, newer than this t2a reads (up to "
+            "version {newest}); upgrade t2a to read it",
+            {"fmt": PLAN_FORMAT, "version": version, "newest": PLAN_FORMAT_VERSION},
+        )
 
 
 class Component(T2AModel):
@@ -56,7 +89,9 @@ class AssemblyPlan(T2AModel):
     description and the assigned labels that carry panels). JSON written with
     the paper's lists beside the components (keys ``C``, ``T``, ``S``, as
     ``plan.json`` holds them) validates too: those lists must agree with the
-    components and are then dropped, since they are views of them.
+    components and are then dropped, since they are views of them. So are
+    ``plan.json``'s ``format`` and ``format_version``: another format, or a
+    version newer than `PLAN_FORMAT_VERSION`, is refused.
     """
 
     components: tuple[Component, ...]
@@ -68,10 +103,15 @@ class AssemblyPlan(T2AModel):
     @model_validator(mode="before")
     @classmethod
     def _drop_views(cls, data: Any) -> Any:
-        if not isinstance(data, dict) or not {"C", "T", "S"} & set(data):
+        if not isinstance(data, dict) or not _FILE_KEYS & set(data):
             return data
+        _check_format(data)
         data = dict(data)
+        data.pop("format", None)
+        data.pop("format_version", None)
         views = {key: data.pop(key) for key in ("C", "T", "S") if key in data}
+        if not views:
+            return data
         comps = data.get("components", ())
         try:
             poses = [list(c["pose"] if isinstance(c, dict) else c.pose) for c in comps]

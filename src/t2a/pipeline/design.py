@@ -17,7 +17,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from t2a.errors import PromptError, T2AError
+from t2a.errors import PromptError, StageError, T2AError
 from t2a.models import AssemblyPlan, Assignment, LabeledFaces, Mesh, VoxelGrid
 from t2a.pipeline.logdir import new_log_dir
 from t2a.pipeline.options import DesignOptions
@@ -39,14 +39,6 @@ STAGES = (
 )
 
 Progress = Callable[[str, str], None]
-
-
-class StageError(T2AError):
-    """A stage failed; ``stage`` names it and the cause is chained."""
-
-    def __init__(self, stage: str, cause: BaseException) -> None:
-        self.stage = stage
-        super().__init__(f"stage {stage!r} failed: {cause}")
 
 
 def _quiet(stage: str, event: str) -> None:
@@ -129,13 +121,20 @@ class Design:
     # --- stages -------------------------------------------------------------------------
     @contextmanager
     def _stage(self, name: str, progress: Progress) -> Iterator[None]:
+        """Time stage ``name`` and report it to ``progress``; a failure becomes a `StageError`.
+
+        A `T2AError` is wrapped with the stage's name, the cause chained. A
+        `StageError` passes as it is: it already names its stage and, when a
+        backend's own code raised (the backend base classes wrap that), the
+        backend. Anything else is a bug in t2a and keeps its traceback.
+        """
         progress(name, "start")
         start = time.perf_counter()
         try:
             yield
+        except StageError:
+            raise
         except T2AError as exc:
-            if isinstance(exc, StageError):
-                raise
             raise StageError(name, exc) from exc
         self.timings[name] = time.perf_counter() - start
         progress(name, "done")
@@ -304,9 +303,7 @@ class Design:
         return out
 
     # --- files ---------------------------------------------------------------------------
-    def save(
-        self, folder: str | Path, *, force_program: bool = False, force: bool = False
-    ) -> Path:
+    def save(self, folder: str | Path, *, force_program: bool = False, force: bool = False) -> Path:
         """Write the run folder atomically (see `t2a.pipeline.runfolder`).
 
         Args:
@@ -379,8 +376,11 @@ def _checked_options(options: dict[str, Any]) -> DesignOptions:
 
 
 def _check_prompt(prompt: str) -> str:
-    if not isinstance(prompt, str):
-        raise PromptError(f"the prompt must be text, got {type(prompt).__name__}")
-    if not prompt.strip():
+    """The prompt as the run keeps it: `t2a._text.clean_text` (control characters and
+    escape sequences out, text that is not valid Unicode refused), never empty."""
+    from t2a._text import clean_text
+
+    text = clean_text(prompt, what="prompt", error=PromptError)
+    if not text:
         raise PromptError("the prompt is empty; say what to build, e.g. 'make me a chair'")
-    return prompt.strip()
+    return text

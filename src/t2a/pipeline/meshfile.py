@@ -13,13 +13,12 @@ from typing import Any
 import numpy as np
 import trimesh
 
+from t2a.assembly.export import BUILD_TO_GLTF as _TO_GLTF  # z up -> y up, as assembly.glb
 from t2a.errors import RunFolderError
 from t2a.models import Mesh
 
 __all__ = ["mesh_from_glb", "mesh_to_glb"]
 
-# build frame (z up) -> glTF (y up)
-_TO_GLTF = np.array([[1.0, 0, 0], [0, 0, 1.0], [0, -1.0, 0]])
 _UNNAMED = "unnamed"
 
 

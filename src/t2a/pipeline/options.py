@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
+from t2a._text import label_text
 from t2a.models import Cell, ComponentLibrary
 from t2a.models._base import T2AModel
 
@@ -18,7 +21,14 @@ class DesignOptions(T2AModel):
     Scale: the cube edge is ``pitch`` when given, else ``library.cube_edge``
     (0.10 m). The object is scaled so that its largest extent spans ``cubes``
     cubes, unless ``height`` (metres) asks for a real height instead.
+
+    Numbers must be finite. The pitch must be larger than the panel thickness
+    (panels cover the cube faces), and ``cubes`` at most ``max_cubes`` (an
+    object that many cubes across has at least that many); whether the
+    object fits the budget is estimated from its mesh when it is voxelized.
     """
+
+    model_config = ConfigDict(allow_inf_nan=False)
 
     generator: str = "parametric"
     seed: int = 0
@@ -42,8 +52,32 @@ class DesignOptions(T2AModel):
     cell: Cell = Field(default_factory=Cell)
     check_robot: bool = Field(default=True, description="run the robot feasibility check")
 
+    @field_validator("mesh_file")
+    @classmethod
+    def _saveable_name(cls, name: str | None) -> str | None:
+        """A file name that was not UTF-8 is kept as a label that can be saved."""
+        return None if name is None else label_text(name)
+
     @model_validator(mode="after")
     def _library_matches_pitch(self) -> DesignOptions:
+        thickness = self.library.panel_thickness
+        if self.pitch is not None and self.pitch <= thickness:
+            _refuse(
+                "pitch",
+                self.pitch,
+                f"the pitch (cube edge) of {self.pitch:g} m is too small: the panels on the "
+                f"cube faces are {thickness:g} m thick, so give a pitch larger than "
+                f"{thickness:g} m (the default cube is {ComponentLibrary().cube_edge:g} m)",
+            )
+        if self.height is None and self.max_cubes is not None and self.cubes > self.max_cubes:
+            solid = math.floor(self.max_cubes ** (1 / 3) + 1e-9)  # a solid block that wide fits
+            _refuse(
+                "cubes",
+                self.cubes,
+                f"an object {self.cubes} cubes across has at least {self.cubes} cubes, over "
+                f"the budget of {self.max_cubes}; ask for fewer: any shape fits at {solid} "
+                f"cubes across, most shapes at two to three times that (the default is 10)",
+            )
         if self.pitch is not None and self.pitch != self.library.cube_edge:
             w, h = self.library.panel_size
             scale = self.pitch / self.library.cube_edge
@@ -57,3 +91,10 @@ class DesignOptions(T2AModel):
     def cube_edge(self) -> float:
         """The structural cube edge in force, metres."""
         return self.library.cube_edge
+
+
+def _refuse(field: str, value: Any, message: str) -> None:
+    """Raise the `ValidationError` of one field, found by a check across fields."""
+    error = PydanticCustomError(f"{field}_out_of_range", message)  # no context: as is
+    detail = InitErrorDetails(type=error, loc=(field,), input=value)
+    raise ValidationError.from_exception_data("DesignOptions", [detail])

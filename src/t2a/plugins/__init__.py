@@ -4,6 +4,7 @@ from t2a.plugins.backends import KINDS, VLM, Assigner, Backend, Executor, Genera
 from t2a.plugins.hookspecs import hookimpl
 from t2a.plugins.registry import (
     BackendInfo,
+    BrokenPlugin,
     get_assigner,
     get_backend,
     get_executor,
@@ -12,6 +13,7 @@ from t2a.plugins.registry import (
     get_renderer,
     get_vlm,
     list_backends,
+    list_broken,
     register_plugin,
     reset,
     unregister_plugin,
@@ -23,6 +25,7 @@ __all__ = [
     "Assigner",
     "Backend",
     "BackendInfo",
+    "BrokenPlugin",
     "Executor",
     "Generator",
     "Renderer",
@@ -35,6 +38,7 @@ __all__ = [
     "get_vlm",
     "hookimpl",
     "list_backends",
+    "list_broken",
     "register_plugin",
     "reset",
     "unregister_plugin",

@@ -71,24 +71,36 @@ _SECRET_PATTERNS = (
 )
 REDACTED = "[redacted]"
 
+#: Keys at least this long are removed wherever they occur; shorter ones only where
+#: they stand alone (not inside a longer run of letters, digits, ``_`` or ``-``), so
+#: that a one-letter test key does not eat every "a" of a reply.
+SHORT_KEY = 4
+
 
 def _known_secrets(extra: Iterable[str] = ()) -> list[str]:
     values = [os.environ.get(name, "") for name in KEY_ENV_VARS]
     values.extend(extra)
+    # Stripped as `api_key` strips them (what is sent); an empty value is no key.
     # Longest first, so a key that contains another is removed whole.
-    return sorted({v for v in values if len(v) >= 4}, key=len, reverse=True)
+    return sorted({v.strip() for v in values if v.strip()}, key=len, reverse=True)
 
 
 def redact(text: str, secrets: Iterable[str] = (), *, patterns: bool = True) -> str:
     """Remove API keys from ``text``.
 
     Scrubs the given ``secrets`` and the current values of every variable in
-    `KEY_ENV_VARS`; with ``patterns``, also anything shaped like a key
-    (``sk-...``, ``AIza...``, ``Bearer ...``, ``key=...``). Logs use
-    ``patterns=False`` so that recorded prompts and replies stay exact.
+    `KEY_ENV_VARS` (a key shorter than `SHORT_KEY` characters only where it is
+    a whole token); with ``patterns``, also anything shaped like a key
+    (``sk-...``, ``AIza...``, ``Bearer ...``, ``key=...``). Logs and the stored
+    model exchanges use ``patterns=False`` so that recorded prompts and replies
+    stay exact apart from the keys.
     """
     for secret in _known_secrets(secrets):
-        text = text.replace(secret, REDACTED)
+        if len(secret) >= SHORT_KEY:
+            text = text.replace(secret, REDACTED)
+        else:
+            token = rf"(?<![A-Za-z0-9_\-]){re.escape(secret)}(?![A-Za-z0-9_\-])"
+            text = re.sub(token, REDACTED, text)
     if not patterns:
         return text
     for pattern in _SECRET_PATTERNS:

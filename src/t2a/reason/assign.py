@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from t2a._text import clean_text
 from t2a.errors import AssignmentError, PromptError
 from t2a.models import Assignment, LabeledFaces, Mesh, VoxelGrid
 from t2a.plugins import get_assigner
@@ -141,7 +142,8 @@ def feedback(
             f"on the seat'; got {type(text).__name__} (the order is feedback(previous, text, "
             "faces))"
         )
-    if not text.strip():
+    text = clean_text(text, what="feedback request", error=AssignmentError)
+    if not text:
         raise AssignmentError(
             "the feedback request is empty; say what to change, for example "
             "'panels only on the seat' or 'no panels on the backrest'"

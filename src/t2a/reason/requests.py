@@ -23,6 +23,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
 
+from t2a._text import clean_text
 from t2a.errors import AssignmentError
 from t2a.reason.functions import OBJECTS, PART_WORDS, tokens
 
@@ -537,7 +538,9 @@ def parse_request(text: str) -> Request:
         the `Request`, with at least one edit.
 
     Raises:
-        AssignmentError: the request is not a string or is empty, asks for zero
+        AssignmentError: the request is not a string, is empty or is not valid
+            text (`t2a._text.clean_text`: control characters and escape sequences
+            are read as spaces, bytes that are not UTF-8 refused), asks for zero
             levels, names something after "on",
             "from", "to"... that is no part or label it knows, says what to do
             but not where, uses left/right/front, or has nothing it can read.
@@ -548,7 +551,8 @@ def parse_request(text: str) -> Request:
             "the feedback request must be a string saying what to change; "
             f"got {type(text).__name__}"
         )
-    if not text or not text.strip():
+    text = clean_text(text, what="feedback request", error=AssignmentError)
+    if not text:
         raise AssignmentError(
             "the feedback request is empty; say what to change, for example "
             "'panels only on the seat' or 'no panels on the backrest'"

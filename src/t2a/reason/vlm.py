@@ -20,6 +20,10 @@ a label that is not offered gets one corrective follow-up turn in the same
 conversation; if that fails too, a `t2a.ProviderError` (unreadable) or
 `t2a.AssignmentError` (labels not offered) shows the replies.
 
+API keys are scrubbed (`t2a.providers.base.redact`) from every copy of model
+text that is kept: the log, the `Exchange` records, the parts and notes of the
+`Assignment`, and the errors that quote replies.
+
 Options (``context.options``): ``provider`` (a `vlm` backend, default
 ``"gemini"``), ``model``, ``log`` (a ``vlm_log.jsonl`` path to append every
 exchange to), ``corrections`` (follow-up turns, default 1); every other option
@@ -41,7 +45,7 @@ from pydantic import ConfigDict, Field
 from t2a.errors import AssignmentError, ProviderError, T2AError
 from t2a.models import Assignment, Exchange
 from t2a.plugins.backends import VLM, Assigner
-from t2a.providers.base import HostedVLM, image_sha256
+from t2a.providers.base import HostedVLM, image_sha256, redact
 from t2a.providers.log import LogEntry, VLMLog
 from t2a.reason import prompts
 from t2a.reason.context import AssignContext
@@ -174,19 +178,21 @@ class _Session:
             history = (*history, ("user", user), ("assistant", reply))
             user = prompts.correction(prompt.task, problem.text, offered)
         assert problem is not None
-        shown = " ".join(f"{i}) {r[:300]!r}" for i, r in enumerate(replies, start=1))
+        # the replies (and the problem, which quotes them) are shown without keys
+        shown = " ".join(f"{i}) {redact(r)[:300]!r}" for i, r in enumerate(replies, start=1))
+        why = redact(problem.text)
         number = _TASK_NUMBER.get(prompt.task, 0)
         what = f"the {self.provider} model {self.model or '(default)'}"
         advice = "Try again, another model (model=...), or method='heuristic'."
         if problem.invalid_labels:
             raise AssignmentError(
                 f"{what} answered task {number} ({prompt.task}) with labels that are not in "
-                f"the image, after {len(replies) - 1} corrective turn(s): {problem.text}. "
+                f"the image, after {len(replies) - 1} corrective turn(s): {why}. "
                 f"Its replies: {shown}. {advice}"
             )
         raise ProviderError(
             f"{what} gave no usable answer to task {number} ({prompt.task}) after "
-            f"{len(replies) - 1} corrective turn(s): {problem.text}. Its replies: {shown}. {advice}"
+            f"{len(replies) - 1} corrective turn(s): {why}. Its replies: {shown}. {advice}"
         )
 
 

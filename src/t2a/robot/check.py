@@ -928,6 +928,9 @@ def check_plan(
     arm = arm or URArm(cell.robot)
     limits = limits or motion_limits(arm.params, speed=speed)
     offset = (0.0, 0.0, 0.0)
+    from t2a.robot.report import plan_digest
+
+    digest = plan_digest(plan)  # of the plan as given: the one the executors get
     if search_placement:
         from t2a.robot.placement import apply_placement
         from t2a.robot.placement import search_placement as _search
@@ -999,4 +1002,5 @@ def check_plan(
         placement=offset,
         total_time=total,
         final_reason=final_reason,
+        plan_digest=digest,
     )

@@ -11,13 +11,17 @@ The motion is a list of `Segment` values: transit segments are joint-space
 straight lines (URScript ``movej``, Ruckig with phase synchronization), line
 segments are straight TCP moves (``movel``) with the joint path solved along
 them. `FeasibilityReport.timeline` samples all of it in time.
+
+``plan_digest`` records which plan was checked (`plan_digest`): the executors
+refuse a report whose digest is not their plan's (`t2a.executors.validate`).
 """
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 import numpy as np
 from pydantic import Field
@@ -27,6 +31,9 @@ from t2a.models import ComponentLibrary, Turntable
 from t2a.models._base import Array, T2AModel
 from t2a.robot.motion import MotionLimits, sample_line, sample_transit
 
+if TYPE_CHECKING:
+    from t2a.models import AssemblyPlan
+
 __all__ = [
     "STEPS",
     "ComponentCheck",
@@ -35,6 +42,7 @@ __all__ = [
     "Step",
     "StepCheck",
     "Timeline",
+    "plan_digest",
     "turn_angles",
 ]
 
@@ -224,6 +232,16 @@ def turn_angles(
     return start + np.sign(delta) * np.clip(s, 0.0, dist)
 
 
+def plan_digest(plan: AssemblyPlan) -> str:
+    """Hex SHA-256 of the plan's model JSON (``plan.model_dump_json()``).
+
+    It survives ``plan.json`` (`t2a.assembly.export.save_plan` and `load_plan`
+    give back the same JSON), and changes with any component, the library, the
+    cell, the prompt or the labels.
+    """
+    return hashlib.sha256(plan.model_dump_json().encode("utf-8")).hexdigest()
+
+
 class FeasibilityReport(T2AModel):
     """The checks of a plan in a cell, and the motion that passed them.
 
@@ -246,6 +264,11 @@ class FeasibilityReport(T2AModel):
     )
     total_time: float = Field(default=0.0, ge=0, description="s, the whole build")
     final_reason: str = Field(default="", description="why the way back home fails, if it does")
+    plan_digest: str | None = Field(
+        default=None,
+        description="SHA-256 of the checked plan's JSON (`plan_digest`); None in reports "
+        "older than it, which executors refuse",
+    )
 
     def failures(self) -> list[tuple[int, StepCheck]]:
         """``(component index, failing step)`` for every failing component."""
