@@ -371,3 +371,34 @@ def test_the_cli_prints_the_flat_sheet_warning(tmp_path, capsys):
     assert code == 0 and "Traceback" not in err
     assert "t2a: warning: sheet.obj is a flat sheet (2 triangles, no volume" in err
     assert json.loads((out / "design.json").read_text())["prompt"] == "a table"
+
+
+def test_a_negative_up_axis_is_read_as_the_value_of_up(tmp_path, capsys):
+    from t2a.cli.app import _join_signed_axes
+
+    assert _join_signed_axes(["run", "x", "--up", "-y", "--json"]) == [
+        "run",
+        "x",
+        "--up=-y",
+        "--json",
+    ]
+    assert _join_signed_axes(["run", "--", "--up", "-y"]) == ["run", "--", "--up", "-y"]
+    mesh = tmp_path / "box.obj"
+    trimesh.creation.box(extents=(0.4, 0.8, 0.4)).export(mesh)
+    code = main(
+        [
+            "run",
+            "a box",
+            "--mesh",
+            str(mesh),
+            "--up",
+            "-y",
+            "--no-check",
+            "--cubes",
+            "4",
+            "--out",
+            str(tmp_path / "run"),
+            "--json",
+        ]
+    )
+    assert code == 0, capsys.readouterr().err

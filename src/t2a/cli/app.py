@@ -49,7 +49,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     ``warnings.showwarning`` is back in place when ``main`` returns.
     """
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_join_signed_axes(sys.argv[1:] if argv is None else list(argv)))
     func: Command | None = getattr(args, "func", None)
     if func is None:
         parser.print_help()
@@ -97,6 +97,27 @@ def describe_error(exc: T2AError | ValidationError) -> str:
     if isinstance(exc, StageError) and exc.backend is not None:
         text += " (`t2a --debug ...` shows the traceback)"
     return text
+
+
+#: Flags whose value may be a negative axis (``-y``), which argparse would read as a flag.
+_AXIS_FLAGS = ("--up",)
+_NEGATIVE_AXIS = ("-x", "-y", "-z", "-X", "-Y", "-Z")
+
+
+def _join_signed_axes(argv: list[str]) -> list[str]:
+    """``["--up", "-y"]`` as ``["--up=-y"]``, so that ``t2a run ... --up -y`` works."""
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        if argv[i] == "--":
+            return out + argv[i:]
+        if argv[i] in _AXIS_FLAGS and i + 1 < len(argv) and argv[i + 1] in _NEGATIVE_AXIS:
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
 
 
 def describe_validation_error(exc: ValidationError) -> str:
