@@ -2,13 +2,21 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 import t2a.plugins
 
 REPO = Path(__file__).resolve().parents[1]
+
+# CI draws the same examples every run, so that a landing never depends on luck; a
+# developer's run explores new ones (and keeps failures in .hypothesis/).
+settings.register_profile("ci", derandomize=True, print_blob=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 SHARED_MESHES = REPO.parent / "shared" / "meshes"
 
 

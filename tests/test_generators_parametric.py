@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 import t2a
 from t2a.generators import CATEGORIES, build_mesh
 from t2a.generators.parametric import PartsBuilder
+from t2a.generators.parametric.sizing import LIMITS
 
 PAPER_PROMPTS = {
     "Make me a chair": {"seat", "backrest", "leg"},
@@ -167,7 +168,8 @@ def test_any_category_seed_and_words_give_a_sound_mesh(category, seed, words):
     mesh = build_mesh(prompt, seed=seed, sections=12)
     assert np.isfinite(mesh.vertices).all()
     assert mesh.bounds[0, 2] == pytest.approx(0.0, abs=1e-9)
-    assert mesh.extents.min() > 0.05 and mesh.extents.max() < 3.5
+    largest = max(hi for _, hi in LIMITS[category])  # the category's size limits
+    assert mesh.extents.min() > 0.05 and mesh.extents.max() <= largest + 1e-6
     assert mesh.face_part is not None and (mesh.face_part >= 0).all()
     assert build_mesh(prompt, seed=seed, sections=12) == mesh
 
