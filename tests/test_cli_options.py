@@ -180,6 +180,9 @@ def test_run_help_lists_installed_backends_plugins_included(recording, capsys):
     assert "(installed: file, http, meshy, parametric, recording, tripo)" in text
     assert "(installed: heuristic, random, recording, rule, vlm)" in text
     assert "(installed: anthropic, gemini, openai, replay)" in text
+    assert (
+        "--renderer RENDERER renderer of the shaded and labeled views (installed: default)" in text
+    )
 
 
 def test_help_never_crashes_and_top_level_help_does_not_list(monkeypatch, capsys):
@@ -195,5 +198,5 @@ def test_help_never_crashes_and_top_level_help_does_not_list(monkeypatch, capsys
     assert info.value.code == 0 and calls == []  # building the parser lists nothing
     capsys.readouterr()
     text = _run_help(capsys)
-    assert calls == ["generator", "assigner", "vlm"]
-    assert text.count("(`t2a plugins` lists them)") == 3
+    assert calls == ["generator", "renderer", "assigner", "vlm"]
+    assert text.count("(`t2a plugins` lists them)") == 4

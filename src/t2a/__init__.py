@@ -4,15 +4,15 @@ A sentence becomes a mesh, the mesh becomes structural cubes with numbered
 faces, a vision-language model (or an offline heuristic) picks the faces that
 need panels, and the result becomes a pick-and-place plan for a UR20 arm.
 
-Every public name is importable from here; stages load their heavy
-dependencies only when first used.
+Every public name is importable from here, and every subpackage is an
+attribute (``t2a.robot.UR20()`` needs no ``import t2a.robot``). Names and
+subpackages load on first use, so ``import t2a`` and a backend lookup
+(``t2a.get_generator("parametric")``) import no robot solver or simulator.
 """
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
-
+from t2a._lazy import lazy_exports
 from t2a.errors import (
     AssignmentError,
     BackendClashError,
@@ -95,18 +95,25 @@ _LAZY: dict[str, str] = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 't2a' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
+#: Subpackages, attributes of `t2a` that import on first use (``t2a.robot.UR20``).
+_SUBPACKAGES = (
+    "assembly",
+    "cli",
+    "discretize",
+    "evaluation",
+    "executors",
+    "generators",
+    "models",
+    "pipeline",
+    "plugins",
+    "providers",
+    "reason",
+    "render",
+    "robot",
+)
 
 
-def __dir__() -> list[str]:
-    return sorted(__all__)
-
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY, subpackages=_SUBPACKAGES)
 
 __all__ = [
     "AssemblyPlan",

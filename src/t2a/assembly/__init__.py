@@ -8,27 +8,34 @@
 - `bill_of_materials` (`t2a.assembly.bom`) and the files of `t2a.assembly.export`.
 """
 
-from t2a.assembly.bom import BillOfMaterials, bill_of_materials
-from t2a.assembly.export import (
-    assembly_scene,
-    components_csv,
-    export_plan,
-    load_plan,
-    plan_json,
-    render_assembly,
-    save_assembly_glb,
-    save_components_csv,
-    save_plan,
-)
-from t2a.assembly.sequence import plan_assembly, replan_panels
-from t2a.assembly.stability import (
-    ConnectionLoad,
-    Overhang,
-    StabilityReport,
-    StepCheck,
-    check_stability,
-)
-from t2a.assembly.verify import Violation, verify_sequence
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from t2a._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from t2a.assembly.bom import BillOfMaterials, bill_of_materials
+    from t2a.assembly.export import (
+        assembly_scene,
+        components_csv,
+        export_plan,
+        load_plan,
+        plan_json,
+        render_assembly,
+        save_assembly_glb,
+        save_components_csv,
+        save_plan,
+    )
+    from t2a.assembly.sequence import plan_assembly, replan_panels
+    from t2a.assembly.stability import (
+        ConnectionLoad,
+        Overhang,
+        StabilityReport,
+        StepCheck,
+        check_stability,
+    )
+    from t2a.assembly.verify import Violation, verify_sequence
 
 __all__ = [
     "BillOfMaterials",
@@ -52,3 +59,29 @@ __all__ = [
     "save_plan",
     "verify_sequence",
 ]
+
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "BillOfMaterials": "t2a.assembly.bom",
+        "ConnectionLoad": "t2a.assembly.stability",
+        "Overhang": "t2a.assembly.stability",
+        "StabilityReport": "t2a.assembly.stability",
+        "StepCheck": "t2a.assembly.stability",
+        "Violation": "t2a.assembly.verify",
+        "assembly_scene": "t2a.assembly.export",
+        "bill_of_materials": "t2a.assembly.bom",
+        "check_stability": "t2a.assembly.stability",
+        "components_csv": "t2a.assembly.export",
+        "export_plan": "t2a.assembly.export",
+        "load_plan": "t2a.assembly.export",
+        "plan_assembly": "t2a.assembly.sequence",
+        "plan_json": "t2a.assembly.export",
+        "render_assembly": "t2a.assembly.export",
+        "replan_panels": "t2a.assembly.sequence",
+        "save_assembly_glb": "t2a.assembly.export",
+        "save_components_csv": "t2a.assembly.export",
+        "save_plan": "t2a.assembly.export",
+        "verify_sequence": "t2a.assembly.verify",
+    },
+)

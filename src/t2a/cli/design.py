@@ -59,7 +59,12 @@ def _slug(text: str) -> str:
 
 
 #: ``t2a run`` flags whose help lists the installed backends: flag dest -> backend kind.
-_BACKEND_FLAGS = {"generator": "generator", "assigner": "assigner", "vlm": "vlm"}
+_BACKEND_FLAGS = {
+    "generator": "generator",
+    "renderer": "renderer",
+    "assigner": "assigner",
+    "vlm": "vlm",
+}
 
 
 def _installed(kind: str) -> str | None:
@@ -127,6 +132,7 @@ def add_parser(sub: Any) -> None:
         "JSON when it parses (numbers, true, false), else as text",
     )
     run.add_argument("--seed", type=int, default=0)
+    run.add_argument("--renderer", help="renderer of the shaded and labeled views")
     run.add_argument("--assigner", default="heuristic", help="who picks the panels")
     run.add_argument(
         "--assigner-option",
@@ -223,7 +229,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         "cubes": args.cubes,
         "check_robot": not args.no_check,
     }
-    for key in ("vlm", "model", "pitch", "height", "up", "units"):
+    for key in ("renderer", "vlm", "model", "pitch", "height", "up", "units"):
         if getattr(args, key) is not None:
             options[key] = getattr(args, key)
     generator_options = _key_values("--generator-option", args.generator_option)

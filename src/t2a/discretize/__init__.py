@@ -7,6 +7,11 @@
 
 The rules (occupancy, grid placement, islands, reachability, label order) are
 in ``docs/discretize.md`` and in the docstrings of the modules here.
+
+These names are imported at once, not on first use: two of them share their
+module's name (`t2a.discretize.normalize`, `voxelize`), and a lazy function would
+turn into the module as soon as that module is imported. The modules need only
+numpy and scipy.
 """
 
 from t2a.discretize.convert import as_mesh

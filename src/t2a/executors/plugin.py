@@ -1,6 +1,8 @@
 """The built-in executors: ``urscript``, ``ursocket``, ``pybullet`` and ``rtde``.
 
-Each takes ``(plan, cell, feasibility, **options)``. With no feasibility report
+Each takes ``(plan, cell, feasibility, **options)``. Registering them loads
+no solver: the check, the controller links and PyBullet are imported inside
+the ``execute`` that needs them. With no feasibility report
 the plan is checked first (`t2a.check_plan`), so what runs is always what was
 checked; a report that is given is refused unless it is the checked motion of
 this plan in this cell (`t2a.executors.validate.check_motion`, run by the
@@ -15,6 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from t2a._files import write_atomic
 from t2a.errors import ExecutionError
+from t2a.executors.pybullet_sim import SimOptions
 from t2a.executors.report import ExecutionReport
 from t2a.executors.urscript import GripperCalls, TurntableCalls, urscript_program
 from t2a.executors.validate import check_urscript
@@ -138,18 +141,8 @@ class PyBulletExecutor(Executor):
     name = "pybullet"
     description = "PyBullet simulation: placement error, unplanned contacts, settling"
 
-    class Options(BaseModel):
-        """See `t2a.executors.pybullet_sim.simulate` for each option."""
-
-        model_config = ConfigDict(extra="forbid")
-
-        dt: float = Field(default=1.0 / 240.0, gt=0)
-        settle: float = Field(default=1.0, ge=0)
-        contact_tolerance: float = Field(default=0.002, ge=0)
-        frames: str | None = None
-        gif: str | None = None
-        frame_period: float = Field(default=2.0, gt=0)
-        tolerance: float = Field(default=0.005, gt=0)
+    class Options(SimOptions):
+        """`t2a.executors.pybullet_sim.SimOptions`: step, settling, contacts, frames."""
 
     def execute(self, plan: Any, cell: Any, feasibility: Any, **options: Any) -> Any:
         """Simulate the build and return the measurements."""
@@ -165,6 +158,8 @@ class RTDEExecutor(Executor):
 
     name = "rtde"
     description = "drive a UR controller over RTDE with ur_rtde (optional extra)"
+    requires = ("rtde_control", "rtde_receive")
+    extra = "rtde"
 
     class Options(BaseModel):
         """``host`` (default ``$T2A_RTDE_HOST``), the gripper and the turntable calls."""

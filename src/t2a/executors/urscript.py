@@ -26,16 +26,18 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from t2a.errors import ExecutionError
 from t2a.executors.validate import check_motion
-from t2a.models import AssemblyPlan, Cell, Turntable
+from t2a.models import AssemblyPlan, Cell, Component, ComponentLibrary, Turntable
+from t2a.robot.frames import pose_to_matrix
 from t2a.robot.gripper import gripper_shape
-from t2a.robot.kinematics import pose_to_matrix
-from t2a.robot.report import FeasibilityReport, Segment
+from t2a.robot.report import ComponentCheck, FeasibilityReport, Segment
 
 __all__ = [
     "GripperCalls",
@@ -293,95 +295,153 @@ def urscript_program(
             + "\nFix the plan or cell, or pass force=True to skip the failing components."
         )
     check_motion(plan, report, cell)
-    g = cell.gripper
-    lib = plan.library
-    shape = gripper_shape(g)
-    fill = {
-        "force": g.force,
-        "pos": _robotiq_pos(g.open_width, g.stroke),
-        "width": _num(g.open_width),
-    }
-    release = dict(fill, pos=_robotiq_pos(g.release_width, g.stroke), width=_num(g.release_width))
-    lim = report.limits
-    v_j = float(np.min(lim.velocity))
-    a_j = float(acceleration if acceleration is not None else np.min(lim.acceleration))
-    a_l = lim.linear_acceleration
-    tcp_z = float(g.tcp[2])
-    grip_cog = [0.0, 0.0, 0.4 * tcp_z]
-
-    tool_tcp = pose_to_matrix(g.tcp)
-
-    def payload(part_mass: float, part_cog: np.ndarray) -> str:
-        """Gripper plus part; ``part_cog`` is the part's centre in tool0 (m)."""
-        m = shape.mass + part_mass
-        cog = (shape.mass * np.asarray(grip_cog) + part_mass * part_cog) / m
-        return f"set_target_payload({_num(m)}, {_list(cog)})"
-
     use_table = uses_turntable(report, cell)
     check_table_angles(report)
-    lines = [f"def {name}():"]
-    body: list[str] = []
-    add = body.append
-    if use_table:
-        assert cell.turntable is not None  # uses_turntable raises otherwise
-        body += turntable_definition(table_calls, cell.turntable)
-    add(f"# t2a: {len(plan.components)} components for a {report.robot.upper()}")
-    for c in comments:
-        add("# " + sanitize_comment(c))
-    add(f"# checked build time {report.total_time:.1f} s; joint speed {v_j:.3f} rad/s")
-    if use_table:
-        assert cell.turntable is not None
-        tt = cell.turntable
-        add("# turntable: assumed at 0 when the program starts")
-        if any("_register}" in line for line in table_calls.define):
-            add(
-                f"# turntable registers: target (millideg) out int {tt.angle_register}, "
-                f"request out bool {tt.request_register}, in position in bool {tt.done_register}"
-            )
-    add(f"set_tcp({_pose(g.tcp)})")
-    add(payload(0.0, np.zeros(3)))
-    for line in gripper.setup:
-        add(line.format(**fill))
-    if use_table:
-        add(turn_call(table_calls, 0.0) + "  # table to 0 before any motion")
-    add(f"movej({_list(report.home)}, a={_num(a_j)}, v={_num(v_j)})")
-    add(gripper.open.format(**fill))
+    writer = _Writer.of(plan, report, cell, gripper, table_calls, acceleration)
+    body = writer.header(plan, report, cell, comments, use_table)
     for check, comp in zip(report.components, plan.components):
+        body += writer.component(check, comp, cell)
+    for seg in report.final:
+        body += writer.segment(seg)
+    return "\n".join([f"def {name}():", *("  " + b for b in body), "end"]) + "\n"
+
+
+@dataclass(frozen=True)
+class _Writer:
+    """What every line of one program is written with: the calls, speeds and payloads.
+
+    ``fill`` and ``release`` fill the gripper lines' placeholders (open and release
+    widths); ``a_j``, ``v_j`` are the ``movej`` acceleration (rad/s²) and speed
+    (rad/s), ``a_l`` the ``movel`` acceleration (m/s²); ``tool_tcp`` is the TCP in
+    ``tool0`` (4x4); ``gripper_mass`` (kg) sits at ``gripper_cog`` (tool0, m).
+    """
+
+    gripper: GripperCalls
+    table: TurntableCalls
+    library: ComponentLibrary
+    fill: dict[str, Any]
+    release: dict[str, Any]
+    a_j: float
+    v_j: float
+    a_l: float
+    tool_tcp: np.ndarray
+    gripper_mass: float
+    gripper_cog: np.ndarray
+
+    @classmethod
+    def of(
+        cls,
+        plan: AssemblyPlan,
+        report: FeasibilityReport,
+        cell: Cell,
+        gripper: GripperCalls,
+        table: TurntableCalls,
+        acceleration: float | None,
+    ) -> _Writer:
+        """The writer for ``report``'s motion in ``cell`` (`urscript_program`'s arguments)."""
+        g = cell.gripper
+        fill = {
+            "force": g.force,
+            "pos": _robotiq_pos(g.open_width, g.stroke),
+            "width": _num(g.open_width),
+        }
+        lim = report.limits
+        return cls(
+            gripper=gripper,
+            table=table,
+            library=plan.library,
+            fill=fill,
+            release=dict(
+                fill, pos=_robotiq_pos(g.release_width, g.stroke), width=_num(g.release_width)
+            ),
+            a_j=float(acceleration if acceleration is not None else np.min(lim.acceleration)),
+            v_j=float(np.min(lim.velocity)),
+            a_l=lim.linear_acceleration,
+            tool_tcp=pose_to_matrix(g.tcp),
+            gripper_mass=gripper_shape(g).mass,
+            gripper_cog=np.array([0.0, 0.0, 0.4 * float(g.tcp[2])]),
+        )
+
+    def payload(self, part_mass: float, part_cog: np.ndarray) -> str:
+        """Gripper plus part; ``part_cog`` is the part's centre in tool0 (m)."""
+        m = self.gripper_mass + part_mass
+        cog = (self.gripper_mass * self.gripper_cog + part_mass * part_cog) / m
+        return f"set_target_payload({_num(m)}, {_list(cog)})"
+
+    def header(
+        self,
+        plan: AssemblyPlan,
+        report: FeasibilityReport,
+        cell: Cell,
+        comments: Sequence[str],
+        use_table: bool,
+    ) -> list[str]:
+        """The lines before the first component: definitions, notes, TCP, gripper, home."""
+        body: list[str] = []
+        add = body.append
+        if use_table:
+            assert cell.turntable is not None  # uses_turntable raises otherwise
+            body += turntable_definition(self.table, cell.turntable)
+        add(f"# t2a: {len(plan.components)} components for a {report.robot.upper()}")
+        for c in comments:
+            add("# " + sanitize_comment(c))
+        add(f"# checked build time {report.total_time:.1f} s; joint speed {self.v_j:.3f} rad/s")
+        if use_table:
+            assert cell.turntable is not None
+            tt = cell.turntable
+            add("# turntable: assumed at 0 when the program starts")
+            if any("_register}" in line for line in self.table.define):
+                add(
+                    f"# turntable registers: target (millideg) out int {tt.angle_register}, "
+                    f"request out bool {tt.request_register}, in position in bool "
+                    f"{tt.done_register}"
+                )
+        add(f"set_tcp({_pose(cell.gripper.tcp)})")
+        add(self.payload(0.0, np.zeros(3)))
+        for line in self.gripper.setup:
+            add(line.format(**self.fill))
+        if use_table:
+            add(turn_call(self.table, 0.0) + "  # table to 0 before any motion")
+        add(f"movej({_list(report.home)}, a={_num(self.a_j)}, v={_num(self.v_j)})")
+        add(self.gripper.open.format(**self.fill))
+        return body
+
+    def component(self, check: ComponentCheck, comp: Component, cell: Cell) -> list[str]:
+        """One component's lines: a comment, the refill wait, its motion and gripper calls."""
+        lib = self.library
         where = ", ".join(f"{v:.3f}" for v in comp.pose[:3])
         label = "" if comp.label is None else f", label {comp.label}"
-        add(f"# component {check.index}: {comp.kind} at ({where}) m{label}")
+        body = [f"# component {check.index}: {comp.kind} at ({where}) m{label}"]
         if check.refill and cell.s1_refill_input is not None:
             body += refill_wait(cell.s1_refill_input)
         if not check.ok:
             bad = check.failure()
             reason = sanitize_comment(bad.reason if bad else "not checked")
-            add(f"# skipped: {bad.step if bad else ''}: {reason}")
-            continue
+            return [*body, f"# skipped: {bad.step if bad else ''}: {reason}"]
         mass = lib.cube_mass if comp.kind == "structural" else lib.panel_mass
         # the part's centre in tool0 through the checked grasp (off-centre grasps included)
-        part_cog = (tool_tcp @ np.linalg.inv(check.grasp(lib, "pick")))[:3, 3]
+        part_cog = (self.tool_tcp @ np.linalg.inv(check.grasp(lib, "pick")))[:3, 3]
         for seg in check.segments:
+            body += self.segment(seg)
             if seg.kind == "turn":
-                add(turn_call(table_calls, seg.table[1]) + "  # turn")
                 continue
-            add(_move(seg, a_j, v_j, a_l))
             if seg.step == "pick":
-                add(gripper.close.format(**fill))
-                add(payload(mass, part_cog))
+                body.append(self.gripper.close.format(**self.fill))
+                body.append(self.payload(mass, part_cog))
             elif seg.step == "place":
-                add(gripper.release.format(**release))
-                add(payload(0.0, np.zeros(3)))
-    for seg in report.final:
+                body.append(self.gripper.release.format(**self.release))
+                body.append(self.payload(0.0, np.zeros(3)))
+        return body
+
+    def segment(self, seg: Segment) -> list[str]:
+        """The line of one segment: a table turn, ``movej`` or ``movel``."""
         if seg.kind == "turn":
-            add(turn_call(table_calls, seg.table[1]) + "  # turn")
-            continue
-        add(_move(seg, a_j, v_j, a_l))
-    lines += ["  " + b for b in body]
-    lines.append("end")
-    return "\n".join(lines) + "\n"
+            return [turn_call(self.table, seg.table[1]) + "  # turn"]
+        return [_move(seg, self.a_j, self.v_j, self.a_l)]
 
 
 def _move(seg: Segment, a_j: float, v_j: float, a_l: float) -> str:
+    """``movej`` to a transit's joints or ``movel`` to a line's TCP pose."""
     if seg.kind == "transit":
         return f"movej({_list(seg.q_end)}, a={_num(a_j)}, v={_num(v_j)})  # {seg.step}"
     return f"movel({_pose(seg.tcp_end)}, a={_num(a_l)}, v={_num(seg.speed)})  # {seg.step}"

@@ -346,7 +346,7 @@ def check_motion(plan: AssemblyPlan, report: FeasibilityReport, cell: Cell | Non
 
 
 def _check_segments(report: FeasibilityReport, cell: Cell, params: URParams) -> None:
-    from t2a.robot.kinematics import pose_to_matrix
+    from t2a.robot.frames import pose_to_matrix
 
     run: list[tuple[int, Segment]] = []
     k = 0
@@ -420,7 +420,8 @@ def _line_problem(
     params: URParams, cell: Cell, seg: Segment, target: np.ndarray, dp: float, angle: float
 ) -> str:
     """Why a movel target is not where its joint values put the TCP: out of reach, or moved."""
-    from t2a.robot.kinematics import analytic_ik, pose_to_matrix
+    from t2a.robot.frames import pose_to_matrix
+    from t2a.robot.kinematics import analytic_ik
 
     goal = target @ np.linalg.inv(pose_to_matrix(cell.gripper.tcp))  # tool0 at the target
     xyz = np.round(seg.tcp_end[:3], 3).tolist()

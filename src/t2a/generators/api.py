@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from t2a.errors import PromptError
+from t2a._text import clean_prompt
 from t2a.models import Mesh
 from t2a.plugins.registry import get_generator
 
@@ -15,7 +15,8 @@ def generate(prompt: str, generator: str = "parametric", seed: int = 0, **option
     """Make a mesh for ``prompt`` with the generator called ``generator``.
 
     Args:
-        prompt: what to make, e.g. ``"Make me a chair"``.
+        prompt: what to make, e.g. ``"Make me a chair"``; the generator gets it
+            cleaned (`t2a._text.clean_prompt`).
         generator: a registered generator name: ``parametric`` (offline default),
             ``file`` (option ``path``), ``meshy`` (hosted API), ``http``
             (self-hosted model, option ``url``) or a plugin's.
@@ -29,17 +30,14 @@ def generate(prompt: str, generator: str = "parametric", seed: int = 0, **option
         triangle, valid and finite arrays.
 
     Raises:
-        PromptError: the prompt is not a str, is empty or cannot be read.
+        PromptError: the prompt is not a str, is not valid text, is empty or
+            cannot be read.
         UnknownBackendError: no generator has that name.
         GeneratorError: the generator failed or returned something that is not a
             usable mesh.
         StageError: the generator's own code raised something that is not a
             `t2a.T2AError`; the message names the generator, the cause is chained.
     """
-    if not isinstance(prompt, str):
-        raise PromptError(
-            f"the prompt must be text (a str) saying what to make, e.g. 'a chair'; got "
-            f"{type(prompt).__name__} {prompt!r:.60}"
-        )
+    prompt = clean_prompt(prompt)
     mesh: Mesh = get_generator(generator).generate(prompt, seed=seed, **options)
     return mesh

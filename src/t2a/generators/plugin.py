@@ -1,21 +1,26 @@
-"""The built-in generators, registered through the same hook as any plugin."""
+"""Built-in plugin: the ``parametric``, ``file``, ``meshy``, ``tripo`` and ``http`` generators."""
 
 from __future__ import annotations
 
 from t2a.plugins.hookspecs import Register, hookimpl
 
+__all__ = ["register_generators"]
+
 
 @hookimpl
 def register_generators(register: Register) -> None:
-    """Register ``parametric``, ``file``, ``meshy``, ``tripo`` and ``http``."""
+    """Register the offline default, the file loader and the hosted and self-hosted APIs."""
     from t2a.generators.files import FileGenerator
     from t2a.generators.http import HttpGenerator
     from t2a.generators.meshy import MeshyGenerator
     from t2a.generators.parametric.backend import ParametricGenerator
     from t2a.generators.tripo import TripoGenerator
 
-    register(ParametricGenerator())
-    register(FileGenerator())
-    register(MeshyGenerator())
-    register(TripoGenerator())
-    register(HttpGenerator())
+    for backend in (
+        ParametricGenerator(),
+        FileGenerator(),
+        MeshyGenerator(),
+        TripoGenerator(),
+        HttpGenerator(),
+    ):
+        register(backend)

@@ -1,4 +1,4 @@
-"""The request reader: an everyday-object request in plain English -> a `Request`.
+"""The request reader: an everyday-object request in plain English -> an `ObjectRequest`.
 
 `read_request` finds what object is asked for (by its name or one of its many
 synonyms, in any word order and among any extra words) and what the prompt
@@ -8,263 +8,37 @@ sizes stated in metres, centimetres, millimetres, inches or feet ("80 cm
 tall", "1.2 m wide", "120 x 60 cm", "30 inches"). Numbers may be digits or
 words ("two tiers", "a three-legged stool").
 
-The reader knows nothing about geometry; `t2a.generators.parametric` turns a
-`Request` into a mesh. An empty prompt, or one that names no known object,
-raises `t2a.PromptError` listing the objects it knows.
+Object names are in `t2a.generators.names`, size notation in
+`t2a.generators.sizes`. The reader knows nothing about geometry;
+`t2a.generators.parametric` turns an `ObjectRequest` into a mesh. An empty
+prompt, or one that names no known object, raises `t2a.PromptError` listing the
+objects it knows.
 """
 
 from __future__ import annotations
 
-import math
 import re
-from collections.abc import Callable, Mapping
+import warnings
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict
 
-from t2a._text import clean_text
+from t2a._text import NUMBER_WORDS, TENS, clean_prompt, tokens
 from t2a.errors import PromptError
+from t2a.generators.names import CATEGORIES, CATEGORY_WORDS, HINTS
+from t2a.generators.sizes import (
+    DIMENSIONS,
+    UNITS,
+    is_number,
+    read_sizes,
+    spell_sizes,
+    times_to_by,
+)
 
-__all__ = ["CATEGORIES", "Request", "read_request"]
+__all__ = ["CATEGORIES", "ObjectRequest", "read_request"]
 
-#: Every object category the parametric generator builds, with a few of the names it answers to.
-CATEGORIES: dict[str, str] = {
-    "chair": "chair, armchair, dining/office chair",
-    "stool": "stool, bar stool, footstool",
-    "bench": "bench, park bench, settee",
-    "table": "table: dining, round, square, side table, nightstand",
-    "coffee table": "coffee table, cocktail table (round or square)",
-    "desk": "desk, writing/computer desk",
-    "lamp": "lamp: table, desk or floor lamp, with a shade",
-    "shelf": "shelf, bookshelf, bookcase, shelving unit (N tiers)",
-    "trash can": "trash can, waste bin, garbage can, dustbin",
-    "bowl": "bowl (wide or deep)",
-    "vase": "vase, planter, flower pot",
-    "box": "box, crate, storage box, chest",
-}
-
-Preset = dict[str, Any]
-
-# Category names people use, as space-separated word stems -> (category, presets).
-# Presets may set "variant", "shape", "adjectives" (tuple), "features" (dict), "counts" (dict).
-_CATEGORY_WORDS: dict[str, tuple[str, Preset]] = {
-    # chair
-    "chair": ("chair", {}),
-    "armchair": ("chair", {"features": {"armrests": True}}),
-    "arm chair": ("chair", {"features": {"armrests": True}}),
-    "easy chair": ("chair", {"features": {"armrests": True}}),
-    "lounge chair": ("chair", {"features": {"armrests": True}, "adjectives": ("low",)}),
-    "recliner": ("chair", {"features": {"armrests": True}}),
-    "throne": ("chair", {"features": {"armrests": True}, "adjectives": ("tall",)}),
-    "desk chair": ("chair", {}),
-    "office chair": ("chair", {"features": {"armrests": True}}),
-    "dining chair": ("chair", {}),
-    "kitchen chair": ("chair", {}),
-    "side chair": ("chair", {}),
-    "rocking chair": ("chair", {"features": {"armrests": True}}),
-    "seat": ("chair", {}),
-    # stool
-    "stool": ("stool", {}),
-    "bar stool": ("stool", {"variant": "bar"}),
-    "barstool": ("stool", {"variant": "bar"}),
-    "counter stool": ("stool", {"variant": "bar"}),
-    "kitchen stool": ("stool", {"variant": "bar"}),
-    "step stool": ("stool", {"variant": "step"}),
-    "footstool": ("stool", {"variant": "step"}),
-    "foot stool": ("stool", {"variant": "step"}),
-    "milking stool": ("stool", {"variant": "step", "counts": {"legs": 3}}),
-    "ottoman": ("stool", {"variant": "step", "shape": "square"}),
-    "pouf": ("stool", {"variant": "step"}),
-    "tabouret": ("stool", {}),
-    # bench
-    "bench": ("bench", {}),
-    "park bench": ("bench", {"features": {"back": True}}),
-    "garden bench": ("bench", {"features": {"back": True}}),
-    "settee": ("bench", {"features": {"back": True, "armrests": True}}),
-    "loveseat": ("bench", {"features": {"back": True, "armrests": True}}),
-    "love seat": ("bench", {"features": {"back": True, "armrests": True}}),
-    "sofa": ("bench", {"features": {"back": True, "armrests": True}}),
-    "couch": ("bench", {"features": {"back": True, "armrests": True}}),
-    "pew": ("bench", {"features": {"back": True}}),
-    # table
-    "table": ("table", {}),
-    "dining table": ("table", {"variant": "dining"}),
-    "kitchen table": ("table", {"variant": "dining"}),
-    "dinner table": ("table", {"variant": "dining"}),
-    "side table": ("table", {"variant": "side"}),
-    "end table": ("table", {"variant": "side"}),
-    "lamp table": ("table", {"variant": "side"}),
-    "accent table": ("table", {"variant": "side"}),
-    "bedside table": ("table", {"variant": "side"}),
-    "nightstand": ("table", {"variant": "side"}),
-    "night stand": ("table", {"variant": "side"}),
-    "night table": ("table", {"variant": "side"}),
-    "console table": ("table", {"variant": "console"}),
-    "hall table": ("table", {"variant": "console"}),
-    "pedestal table": ("table", {"features": {"pedestal": True}, "shape": "round"}),
-    "bistro table": ("table", {"variant": "side", "shape": "round"}),
-    "cafe table": ("table", {"variant": "side", "shape": "round"}),
-    "plant stand": ("table", {"variant": "side"}),
-    "tv stand": ("table", {"variant": "console", "adjectives": ("low",)}),
-    # coffee table
-    "coffee table": ("coffee table", {}),
-    "cocktail table": ("coffee table", {}),
-    "tea table": ("coffee table", {}),
-    "center table": ("coffee table", {}),
-    "centre table": ("coffee table", {}),
-    "low table": ("coffee table", {}),
-    # desk
-    "desk": ("desk", {}),
-    "writing desk": ("desk", {}),
-    "computer desk": ("desk", {}),
-    "office desk": ("desk", {}),
-    "work desk": ("desk", {}),
-    "study table": ("desk", {}),
-    "writing table": ("desk", {}),
-    "workstation": ("desk", {}),
-    # lamp
-    "lamp": ("lamp", {}),
-    "table lamp": ("lamp", {"variant": "table"}),
-    "desk lamp": ("lamp", {"variant": "table"}),
-    "bedside lamp": ("lamp", {"variant": "table"}),
-    "reading lamp": ("lamp", {"variant": "table"}),
-    "floor lamp": ("lamp", {"variant": "floor"}),
-    "standing lamp": ("lamp", {"variant": "floor"}),
-    "standard lamp": ("lamp", {"variant": "floor"}),
-    "lampshade": ("lamp", {}),
-    "lamp shade": ("lamp", {}),
-    # shelf
-    "shelf": ("shelf", {}),
-    "bookshelf": ("shelf", {"variant": "bookcase"}),
-    "book shelf": ("shelf", {"variant": "bookcase"}),
-    "bookcase": ("shelf", {"variant": "bookcase"}),
-    "book case": ("shelf", {"variant": "bookcase"}),
-    "shelving": ("shelf", {}),
-    "shelving unit": ("shelf", {}),
-    "shelf unit": ("shelf", {}),
-    "etagere": ("shelf", {}),
-    "rack": ("shelf", {}),
-    "shoe rack": ("shelf", {"adjectives": ("low",)}),
-    "storage rack": ("shelf", {}),
-    "display rack": ("shelf", {}),
-    # trash can
-    "trash can": ("trash can", {}),
-    "trashcan": ("trash can", {}),
-    "trash bin": ("trash can", {}),
-    "garbage can": ("trash can", {}),
-    "garbage bin": ("trash can", {}),
-    "waste bin": ("trash can", {}),
-    "waste can": ("trash can", {}),
-    "wastebin": ("trash can", {}),
-    "wastebasket": ("trash can", {}),
-    "waste basket": ("trash can", {}),
-    "wastepaper basket": ("trash can", {}),
-    "waste paper basket": ("trash can", {}),
-    "rubbish bin": ("trash can", {}),
-    "dustbin": ("trash can", {}),
-    "litter bin": ("trash can", {}),
-    "recycling bin": ("trash can", {}),
-    "pedal bin": ("trash can", {"features": {"lid": True}}),
-    "bin": ("trash can", {}),
-    "trash": ("trash can", {}),
-    "garbage": ("trash can", {}),
-    "rubbish": ("trash can", {}),
-    "litter": ("trash can", {}),
-    # bowl
-    "bowl": ("bowl", {}),
-    "salad bowl": ("bowl", {"adjectives": ("wide",)}),
-    "fruit bowl": ("bowl", {"adjectives": ("wide",)}),
-    "serving bowl": ("bowl", {}),
-    "mixing bowl": ("bowl", {"adjectives": ("deep",)}),
-    "basin": ("bowl", {"adjectives": ("wide",)}),
-    # vase
-    "vase": ("vase", {}),
-    "urn": ("vase", {}),
-    "amphora": ("vase", {}),
-    "planter": ("vase", {"variant": "planter"}),
-    "planter box": ("vase", {"variant": "planter", "shape": "square"}),
-    "window box": ("vase", {"variant": "planter", "shape": "rectangular"}),
-    "flowerpot": ("vase", {"variant": "planter"}),
-    "flower pot": ("vase", {"variant": "planter"}),
-    "plant pot": ("vase", {"variant": "planter"}),
-    "pot": ("vase", {"variant": "planter"}),
-    # box
-    "box": ("box", {}),
-    "storage box": ("box", {}),
-    "storage bin": ("box", {}),
-    "toy box": ("box", {}),
-    "toolbox": ("box", {"features": {"lid": True}}),
-    "tool box": ("box", {"features": {"lid": True}}),
-    "crate": ("box", {"variant": "crate"}),
-    "chest": ("box", {"features": {"lid": True}}),
-    "toy chest": ("box", {"features": {"lid": True}}),
-    "trunk": ("box", {"features": {"lid": True}}),
-    "container": ("box", {}),
-    "tote": ("box", {}),
-}
-
-# Words that hint at an object without naming it, used only when no name is found:
-# "somewhere to sit" is a chair, "a place for my books" a shelf.
-_HINTS: dict[str, tuple[str, Preset]] = {
-    "seating": ("chair", {}),
-    "sit": ("chair", {}),
-    "sitting": ("chair", {}),
-    "book": ("shelf", {"variant": "bookcase"}),
-    "novel": ("shelf", {"variant": "bookcase"}),
-    "flower": ("vase", {}),
-    "bouquet": ("vase", {}),
-    "plant": ("vase", {"variant": "planter"}),
-    "lighting": ("lamp", {}),
-    "light": ("lamp", {}),
-    "reading": ("lamp", {}),
-    "dining": ("table", {"variant": "dining"}),
-    "waste": ("trash can", {}),
-    "footrest": ("stool", {"variant": "step"}),
-}
-
-_ONES = (
-    "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
-    "eleven", "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen", "eighteen",
-    "nineteen",
-)  # fmt: skip
-_NUMBER_WORDS: dict[str, int] = {w: i for i, w in enumerate(_ONES)}
-_TENS = {"twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70}
-_NUMBER_WORDS.update({"single": 1, "double": 2, "twin": 2, "triple": 3, "dozen": 12})
-
-_UNITS: dict[str, float] = {
-    "m": 1.0,
-    "metre": 1.0,
-    "meter": 1.0,
-    "cm": 0.01,
-    "centimetre": 0.01,
-    "centimeter": 0.01,
-    "mm": 0.001,
-    "millimetre": 0.001,
-    "millimeter": 0.001,
-    "in": 0.0254,
-    "inch": 0.0254,
-    "ft": 0.3048,
-    "foot": 0.3048,
-    "feet": 0.3048,
-}
-
-_DIMENSIONS: dict[str, str] = {
-    "tall": "height",
-    "high": "height",
-    "height": "height",
-    "wide": "width",
-    "width": "width",
-    "broad": "width",
-    "breadth": "width",
-    "deep": "depth",
-    "depth": "depth",
-    "long": "length",
-    "length": "length",
-    "diameter": "diameter",
-    "across": "diameter",
-    "radius": "radius",
-    "size": "size",
-}
+# Counts as words: the shared ones (`t2a._text.NUMBER_WORDS`) and the prompt's own idioms.
+_NUMBER_WORDS = {**NUMBER_WORDS, "single": 1, "double": 2, "twin": 2, "triple": 3, "dozen": 12}
 
 _ADJECTIVES: dict[str, str] = {
     **dict.fromkeys(["tall", "high", "taller", "higher", "towering"], "tall"),
@@ -314,7 +88,7 @@ _FEATURES: dict[str, tuple[str, bool]] = {
     "legless": ("legs", False),
     "bar": ("bar height", True),
     "pub": ("bar height", True),
-    # parts the reader recognises although no builder makes them (see `Request.features`)
+    # parts the reader recognises although no builder makes them (see `ObjectRequest.features`)
     "drawer": ("drawers", True),
     "door": ("doors", True),
     "cabinet": ("doors", True),
@@ -348,149 +122,46 @@ _PREPOSITIONS = {
     "below", "at", "to", "from", "of", "inside", "into", "onto", "like", "without", "over",
     "beneath", "alongside", "against", "underneath", "besides",
 }  # fmt: skip
-_FILLER = {
-    "of", "is", "about", "around", "roughly", "approximately", "approx", "a", "an", "at",
-    "most", "least", "to", "be", "should", "must", "with", "its", "total", "overall",
-    "maximum", "max", "minimum", "min", "exactly", "just", "under", "over", "and", ":",
-}  # fmt: skip
-
-_IRREGULAR = {
-    "shelves": "shelf",
-    "shelving": "shelving",
+# Derived words that mean a part or count noun ("three-legged", "two-tiered").
+_DERIVED = {
     "tiered": "tier",
     "legged": "leg",
     "footed": "leg",
-    "stories": "story",
-    "storeys": "storey",
-    "inches": "inch",
-    "metres": "metre",
-    "meters": "meter",
-    "centimetres": "centimetre",
-    "centimeters": "centimeter",
-    "millimetres": "millimetre",
-    "millimeters": "millimeter",
-    "benches": "bench",
-    "boxes": "box",
-    "couches": "couch",
     "levelled": "level",
     "leveled": "level",
     "layered": "layer",
     "decker": "deck",
     "armed": "arm",
     "backed": "back",
-    "cm": "cm",
-    "mm": "mm",
 }
 
 
 def _vocabulary() -> set[str]:
     words: set[str] = set()
-    for phrase in (*_CATEGORY_WORDS, *_HINTS):
+    for phrase in (*CATEGORY_WORDS, *HINTS):
         words.update(phrase.split())
-    for table in (_UNITS, _DIMENSIONS, _ADJECTIVES, _SHAPES, _FEATURES, _COUNT_NOUNS):
+    for table in (UNITS, DIMENSIONS, _ADJECTIVES, _SHAPES, _FEATURES, _COUNT_NOUNS):
         words.update(table)
     return words
 
 
 _VOCAB = _vocabulary()
-_MAX_PHRASE = max(len(p.split()) for p in _CATEGORY_WORDS)
-
-
-def _stem(word: str) -> str:
-    """Singular form of ``word`` if that form is a word the reader knows; else ``word``."""
-    if word in _IRREGULAR:
-        return _IRREGULAR[word]
-    if word in _VOCAB:
-        return word
-    candidates = []
-    if word.endswith("ies"):
-        candidates.append(word[:-3] + "y")
-    if word.endswith("ves"):
-        candidates.append(word[:-3] + "f")
-    if word.endswith("es"):
-        candidates.append(word[:-2])
-    if word.endswith("s"):
-        candidates.append(word[:-1])
-    for cand in candidates:
-        if cand in _VOCAB:
-            return cand
-    return word
-
-
-_PUNCT = ",;:!?()[]"
+_MAX_PHRASE = max(len(p.split()) for p in CATEGORY_WORDS)
 
 
 def _tokens(text: str) -> list[str]:
-    """Lower-case word stems, numbers (as decimal strings) and ``,`` for punctuation."""
+    """Word stems (`t2a._text.tokens`: singular where the reader knows the singular),
+    numbers as decimal strings and ``,`` for punctuation; sizes are spelt out first."""
     t = text.lower().replace("é", "e").replace("è", "e")
     t = re.sub(r"\bw/o\b", " without ", t)
     t = re.sub(r"\bfoot[\s-]*(?:bar|rail)s?\b", " footrest ", t)
-    t = re.sub(r"(?<![\d.])(\d+(?:\.\d+)?)e([+-]?\d+)(?![\d.])", _expand_exponent(text), t)
-    t = re.sub(r"(?<![\d.,])(\d+),(\d+)(?![\d,])" + _UNIT_AHEAD, _decimal_comma(text), t)
-    negative = re.search(r"(?<![\w.])[-−–]\d+(?:[.,]\d+)?" + _UNIT_AHEAD, t)
-    if negative:
-        raise PromptError(
-            f"{text!r} states a negative size ({negative.group(0).strip()}); sizes are "
-            f"lengths, so give a positive number with its unit, e.g. '30 cm tall'"
-        )
-    t = re.sub(r"(\d)\s*(?:\"|”|″|'')", r"\1 inch ", t)
-    t = re.sub(r"(\d)\s*(?:'|’|′)(?![a-z])", r"\1 ft ", t)
-    t = re.sub(r"(\d)\s*[x×*]\s*(?=\d)", r"\1 by ", t)
-    t = re.sub(r"(\d)\s*(?:x|×)\s+", r"\1 by ", t)
-    t = re.sub(r"(\d\s*(?:m|cm|mm|in|ft|inch|inches|metres?|meters?))x(?=\s*\d)", r"\1 x ", t)
+    t = spell_sizes(t, text)
     t = re.sub(r"(\d)([a-z])", r"\1 \2", t)
     t = re.sub(r"([a-z])(\d)", r"\1 \2", t)
     t = re.sub(r"(?<!\d)\.|\.(?!\d)", " , ", t)
-    raw = re.findall(r"\d+(?:\.\d+)?|[a-z]+|[,;:!?()\[\]×*]", t)
-    words = ["," if w in _PUNCT else "x" if w in "×*" else _stem(w) for w in raw]
-    return _numbers_to_digits(_times_to_by(words))
-
-
-def _times_to_by(words: list[str]) -> list[str]:
-    """ "2 m x 1 m" -> "2 m by 1 m": an "x" between a size and a number joins them."""
-    out = list(words)
-    for k in range(1, len(out) - 1):
-        before = out[k - 1]
-        if out[k] == "x" and _is_number(out[k + 1]) and (_is_number(before) or before in _UNITS):
-            out[k] = "by"
-    return out
-
-
-_UNIT_AHEAD = (
-    r"(?=\s*(?:m|cm|mm|in|inch|inches|ft|foot|feet|metres?|meters?|centimetres?|"
-    r"centimeters?|millimetres?|millimeters?)(?![a-z])|\s*[\"”″'’′])"
-)
-
-
-def _expand_exponent(text: str) -> Callable[[re.Match[str]], str]:
-    """A replacement that writes "1e3" as "1000" (refusing numbers too large to read)."""
-
-    def expand(match: re.Match[str]) -> str:
-        value = float(match.group(0))
-        if not math.isfinite(value) or value > 1e6:
-            raise PromptError(
-                f"{text!r} states the number {match.group(0)}, which is too large to be a "
-                f"size; say the size in m, cm, mm, inches or feet (e.g. '80 cm tall')"
-            )
-        return f"{value:.9f}".rstrip("0").rstrip(".") or "0"
-
-    return expand
-
-
-def _decimal_comma(text: str) -> Callable[[re.Match[str]], str]:
-    """A replacement for "1,5 m" -> "1.5 m" that refuses "1,500 m" (a decimal or a thousand?)."""
-
-    def convert(match: re.Match[str]) -> str:
-        whole, frac = match.group(1), match.group(2)
-        if len(frac) == 3:
-            raise PromptError(
-                f"{text!r} states {whole},{frac}, which reads as {whole}{frac} with a thousands "
-                f"comma or {whole}.{frac} with a decimal comma; write it without the comma "
-                f"({whole}{frac}) or with a decimal point ({whole}.{frac})"
-            )
-        return f"{whole}.{frac}"
-
-    return convert
+    t = re.sub(r"[×*]", " x ", t)
+    words = [_DERIVED.get(w, w) for w in tokens(t, known=_VOCAB, marks=True)]
+    return _numbers_to_digits(times_to_by(words))
 
 
 def _numbers_to_digits(words: list[str]) -> list[str]:
@@ -498,8 +169,8 @@ def _numbers_to_digits(words: list[str]) -> list[str]:
     i = 0
     while i < len(words):
         w = words[i]
-        if w in _TENS:
-            value = _TENS[w]
+        if w in TENS:
+            value = TENS[w]
             if (
                 i + 1 < len(words)
                 and words[i + 1] in _NUMBER_WORDS
@@ -523,11 +194,7 @@ def _numbers_to_digits(words: list[str]) -> list[str]:
     return out
 
 
-def _is_number(word: str) -> bool:
-    return bool(re.fullmatch(r"\d+(?:\.\d+)?", word))
-
-
-class Request(BaseModel):
+class ObjectRequest(BaseModel):
     """What a prompt asks for, as read by `read_request`.
 
     Attributes:
@@ -582,14 +249,14 @@ def _unknown_object(text: str) -> PromptError:
     )
 
 
-def read_request(text: str) -> Request:
+def read_request(text: str) -> ObjectRequest:
     """Read an everyday-object request.
 
     Args:
         text: the user's prompt, e.g. ``"Build a shelf with two tiers"``.
 
     Returns:
-        The `Request`: the object category and what the prompt says about it.
+        The `ObjectRequest`: the object category and what the prompt says about it.
 
     Raises:
         PromptError: the prompt is empty, is not valid text (a byte that is not
@@ -597,26 +264,16 @@ def read_request(text: str) -> Request:
             Control characters and terminal escape sequences are read as spaces
             (`t2a._text.clean_text`).
     """
-    if not isinstance(text, str):
-        raise PromptError(
-            f"the prompt must be text (a str) describing the object, e.g. 'a chair'; "
-            f"got {type(text).__name__} {text!r:.60}"
-        )
-    text = clean_text(text, what="prompt", error=PromptError)
-    if not text:
-        raise PromptError(
-            "the prompt is empty; describe the object to build, e.g. 'a chair' or "
-            "'a shelf with two tiers'"
-        )
+    text = clean_prompt(text)
     words = _tokens(text)
     used: set[int] = set()
-    sizes = _read_sizes(words, used, text)
+    sizes = read_sizes(words, used, text)
     counts, counted = _read_counts(words, used, text)
     found = _find_category(words, counted)
     if found is None:
         raise _unknown_object(text)
     start, end, phrase = found
-    category, preset = _CATEGORY_WORDS.get(phrase) or _HINTS[phrase]
+    category, preset = CATEGORY_WORDS.get(phrase) or HINTS[phrase]
     used.update(range(start, end))
     features = dict(preset.get("features", {}))
     feature_words = dict.fromkeys(features, f"({phrase})")
@@ -640,7 +297,7 @@ def read_request(text: str) -> Request:
             shape = _SHAPES[w]
     merged_counts = dict(preset.get("counts", {}))
     merged_counts.update(counts)
-    return Request(
+    return ObjectRequest(
         text=text,
         category=category,
         matched=phrase,
@@ -660,7 +317,7 @@ def _find_category(words: list[str], counted: set[int]) -> tuple[int, int, str] 
     for n in range(_MAX_PHRASE, 0, -1):
         for start in range(len(words) - n + 1):
             phrase = " ".join(words[start : start + n])
-            if phrase in _CATEGORY_WORDS:
+            if phrase in CATEGORY_WORDS:
                 matches.append((start, start + n, phrase))
     chosen: list[tuple[int, int, str]] = []
     taken: set[int] = set()
@@ -671,7 +328,7 @@ def _find_category(words: list[str], counted: set[int]) -> tuple[int, int, str] 
         chosen.append((start, end, phrase))
         taken |= span
     if not chosen:
-        hints = [(i, i + 1, w) for i, w in enumerate(words) if w in _HINTS]
+        hints = [(i, i + 1, w) for i, w in enumerate(words) if w in HINTS]
         return hints[0] if hints else None
 
     def rank(match: tuple[int, int, str]) -> tuple[int, int, int]:
@@ -719,7 +376,7 @@ def _read_counts(words: list[str], used: set[int], text: str) -> tuple[dict[str,
     counts: dict[str, int] = {}
     counted: set[int] = set()
     for i, w in enumerate(words):
-        if i in used or not _is_number(w):
+        if i in used or not is_number(w):
             continue
         for j in (i + 1, i + 2):
             if j >= len(words) or j in used:
@@ -738,110 +395,18 @@ def _read_counts(words: list[str], used: set[int], text: str) -> tuple[dict[str,
                 used.update((i, j))
                 counted.add(j)
                 break
-            if _is_number(noun) or noun == ",":
+            if is_number(noun) or noun == ",":
                 break
     return counts, counted
 
 
-def _read_sizes(words: list[str], used: set[int], text: str) -> dict[str, float]:
-    """Stated sizes in metres: "80 cm tall", "height of 1.2 m", "120 by 60 cm", "30 inches"."""
-    sizes: dict[str, float] = {}
-    i = 0
-    while i < len(words):
-        chain, j = _read_chain(words, i)
-        if not chain:
-            i += 1
-            continue
-        unit = next((u for _, u in reversed(chain) if u is not None), None)
-        if unit is None:
-            i += 1
-            continue
-        values = [v * _UNITS[u if u is not None else unit] for v, u in chain]
-        span = set(range(i, j))
-        for v in values:
-            if not 0.01 <= v <= 10.0:
-                raise PromptError(
-                    f"{text!r} states a size of {v:g} m; the parametric generator builds "
-                    f"objects between 0.01 m and 10 m, so say the size in m, cm, mm or inches"
-                )
-        if len(values) >= 2:
-            for name, v in zip(("width", "depth", "height"), values):
-                sizes[name] = v
-            dim, dim_at = _dimension_after(words, j)
-            if dim_at is not None:
-                span.add(dim_at)
-        else:
-            dim, dim_at = _dimension_after(words, j)
-            if dim is None:
-                dim, dim_at = _dimension_before(words, i)
-            value = values[0]
-            if dim == "radius":
-                dim, value = "diameter", 2 * value
-            sizes[dim or "size"] = value
-            if dim_at is not None:
-                span.add(dim_at)
-        used.update(span)
-        i = j
-    return sizes
-
-
-def _read_chain(words: list[str], i: int) -> tuple[list[tuple[float, str | None]], int]:
-    """A number with a unit, or several joined by "by": [(value, unit or None)], end index."""
-    chain: list[tuple[float, str | None]] = []
-    j = i
-    while j < len(words):
-        w = words[j]
-        if _is_number(w):
-            value, j = float(w), j + 1
-        elif w in ("a", "an", "one") and j + 1 < len(words) and words[j + 1] in _UNITS:
-            # "a metre long", "a foot tall"; but "a foot stool" is no size
-            if words[j + 1] == "in" or _dimension_after(words, j + 2)[0] is None:
-                break
-            value, j = 1.0, j + 1
-        else:
-            break
-        unit = None
-        if j < len(words) and words[j] in _UNITS and (words[j] != "in" or _inch_reading(words, j)):
-            unit, j = words[j], j + 1
-        chain.append((value, unit))
-        if j < len(words) and words[j] == "by" and j + 1 < len(words) and _is_number(words[j + 1]):
-            j += 1
-            continue
-        break
-    if chain and all(u is None for _, u in chain):
-        return [], i
-    return chain, j
-
-
-def _inch_reading(words: list[str], j: int) -> bool:
-    """Whether "in" after a number means inches (end, punctuation or a dimension follows)."""
-    nxt = words[j + 1] if j + 1 < len(words) else None
-    return nxt is None or nxt == "," or nxt in _DIMENSIONS or nxt == "by"
-
-
-def _dimension_after(words: list[str], j: int) -> tuple[str | None, int | None]:
-    for k in range(j, min(j + 3, len(words))):
-        w = words[k]
-        if w in _DIMENSIONS:
-            return _DIMENSIONS[w], k
-        if w not in ("in", "of", "total", "overall") and w not in _FILLER:
-            break
-    return None, None
-
-
-def _dimension_before(words: list[str], i: int) -> tuple[str | None, int | None]:
-    for k in range(i - 1, max(i - 5, -1), -1):
-        w = words[k]
-        if w in _DIMENSIONS:
-            # "tall" before a number ("a tall 2 m lamp") reads as a size word, not a label
-            if w in ("height", "width", "depth", "length", "diameter", "radius", "size"):
-                return _DIMENSIONS[w], k
-            return None, None
-        if w not in _FILLER and w != ",":
-            break
-    return None, None
-
-
-def presets(category: str) -> Mapping[str, tuple[str, Preset]]:
-    """The names that map to ``category`` (for documentation and tests)."""
-    return {k: v for k, v in _CATEGORY_WORDS.items() if v[0] == category}
+def __getattr__(name: str) -> Any:
+    """``Request``: the deprecated name of `ObjectRequest`."""
+    if name == "Request":
+        warnings.warn(
+            "t2a.generators.Request is now t2a.generators.ObjectRequest",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return ObjectRequest
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

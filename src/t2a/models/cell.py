@@ -190,6 +190,19 @@ class Cell(T2AModel):
             )
         return self
 
+    def pick_pose(self, source: int, picked: int = 0, panel_thickness: float = 0.0) -> np.ndarray:
+        """Where the next part is picked at ``source`` (0 or 1): a pose (m, rotation vector).
+
+        S0's cube waits at ``s0_pose``; the top panel of the S1 stack is
+        ``s1_pose`` lowered by ``picked`` (panels already taken) times
+        ``panel_thickness`` (m).
+        """
+        if source == 0:
+            return self.s0_pose.copy()
+        pose = self.s1_pose.copy()
+        pose[2] -= picked * panel_thickness
+        return pose
+
     @classmethod
     def from_file(cls, path: str | os.PathLike[str]) -> Cell:
         """Read a cell from a JSON file (UTF-8, the fields of `Cell`; all optional).

@@ -1,10 +1,12 @@
 """`Design`: one object from a sentence (or a mesh) to a checked robot plan.
 
 ``Design.from_prompt`` runs generate → normalize → voxelize → label → render →
-assign → plan → check; each stage's result is an attribute and its wall time
-is in ``timings``. ``feedback`` makes the next revision of the assignment (the
-cubes stay, the panels change), ``undo`` steps back, ``save`` writes a run
-folder and ``load`` reads it back to continue the conversation.
+assign → plan → stability → check; each stage's result is an attribute and its
+wall time is in ``timings``; each backend (generator, renderer, assigner) is the
+one the options name. ``execute`` runs the checked plan with any executor.
+``feedback`` makes the next revision of the assignment (the cubes stay, the
+panels change), ``undo`` steps back, ``save`` writes a run folder and ``load``
+reads it back to continue the conversation.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from t2a.errors import PromptError, StageError, T2AError
+from t2a.errors import FeasibilityError, RenderError, StageError, T2AError
 from t2a.models import AssemblyPlan, Assignment, LabeledFaces, Mesh, VoxelGrid
 from t2a.pipeline.logdir import new_log_dir
 from t2a.pipeline.options import DesignOptions
@@ -59,6 +61,8 @@ class Design:
         plan: the `AssemblyPlan` of the current assignment.
         stability: the static check of the plan.
         feasibility: the robot check of the plan (None when not run).
+        simulation: the measurements of the last simulation of this plan
+            (`t2a.pipeline.simulate.simulate_design`), or None.
         timings: seconds per stage.
     """
 
@@ -73,6 +77,7 @@ class Design:
         self.plan: AssemblyPlan | None = None
         self.stability: Any = None
         self.feasibility: Any = None
+        self.simulation: dict[str, Any] | None = None
         self.timings: dict[str, float] = {}
         # labels -> (plan, stability, feasibility): undo and repeated requests reuse them
         self._checked: dict[tuple[int, ...], tuple[Any, Any, Any]] = {}
@@ -185,13 +190,21 @@ class Design:
         self._plan_and_check(progress, replan=False)
 
     def _render(self) -> Images:
-        import t2a
+        """The shaded view and the labeled views, drawn by the renderer the options name."""
+        from t2a.plugins import get_renderer
+        from t2a.render.views import LabelViews
 
         assert self.mesh is not None and self.faces is not None
+        renderer = get_renderer(self.options.renderer)
         size = self.options.image_size
-        views = t2a.render_labels(self.faces, size=size)
+        views = renderer.render_labels(self.faces, size=size)
+        if not isinstance(views, LabelViews):
+            raise RenderError(
+                f"renderer {renderer.name!r} returned {type(views).__name__} from "
+                f"render_labels, not a t2a.LabelViews"
+            )
         return Images(
-            view=t2a.render_mesh(self.mesh, size=size), labels=views.images, label_views=views
+            view=renderer.render_mesh(self.mesh, size=size), labels=views.images, label_views=views
         )
 
     def _assigner_options(self, method: str) -> dict[str, Any]:
@@ -210,8 +223,11 @@ class Design:
         assert self.grid is not None and self.faces is not None
         opts = self.options
         labels = self.assignment.labels
-        if labels in self._checked:
-            self.plan, self.stability, self.feasibility = self._checked[labels]
+        cached = self._checked.get(labels)
+        if cached is None or cached[0] is not self.plan:
+            self.simulation = None  # it measured another plan
+        if cached is not None:
+            self.plan, self.stability, self.feasibility = cached
             return
         with self._stage("plan", progress):
             if replan and self.plan is not None:
@@ -222,10 +238,17 @@ class Design:
                 )
         with self._stage("stability", progress):
             self.stability = t2a.check_stability(self.plan)
+        self.feasibility = None
         if opts.check_robot:
-            with self._stage("check", progress):
-                self.feasibility = t2a.check_plan(self.plan, opts.cell)
+            self._check(progress)
         self.remember_checks()
+
+    def _check(self, progress: Progress) -> None:
+        """The robot check of the current plan, as the ``check`` stage."""
+        import t2a
+
+        with self._stage("check", progress):
+            self.feasibility = t2a.check_plan(self.plan, self.options.cell)
 
     def remember_checks(self) -> None:
         """Keep the current plan and its checks for the current labels (undo reuses them)."""
@@ -302,6 +325,45 @@ class Design:
         out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
         return out
 
+    # --- execution -----------------------------------------------------------------------
+    def execute(self, name: str, *, check: bool = False, **options: Any) -> Any:
+        """Run the checked plan with the executor called ``name``.
+
+        The executor runs the checked motion of ``feasibility``, never motion
+        of its own. The rule when the robot check is missing (the design ran
+        with ``check_robot=False``) is the same for every executor and for
+        ``program.script``: refuse, unless ``check=True`` asks to run the check
+        now (it becomes ``design.feasibility``; save the design to keep it).
+
+        Args:
+            name: an executor (``urscript``, ``ursocket``, ``pybullet``, ``rtde``,
+                or a plugin's; `t2a plugins --kind executor` lists them).
+            check: run the robot check first when it is missing.
+            **options: the executor's options (``t2a plugins --options``).
+
+        Returns:
+            The executor's `t2a.ExecutionReport`.
+
+        Raises:
+            FeasibilityError: the robot check is missing and ``check`` is False.
+            UnknownBackendError: no executor is called ``name``.
+        """
+        from t2a.plugins import get_executor
+
+        executor = get_executor(name)
+        if self.plan is None:
+            raise T2AError("this design has no plan yet; nothing to execute")
+        if self.feasibility is None:
+            if not check:
+                raise FeasibilityError(
+                    f"this design skipped the robot check, so executor {name!r} has no checked "
+                    f"motion to run; run the check first: design.execute({name!r}, "
+                    f"check=True), or `t2a run` without --no-check"
+                )
+            self._check(_quiet)
+            self.remember_checks()
+        return executor.execute(self.plan, self.options.cell, self.feasibility, **options)
+
     # --- files ---------------------------------------------------------------------------
     def save(self, folder: str | Path, *, force_program: bool = False, force: bool = False) -> Path:
         """Write the run folder atomically (see `t2a.pipeline.runfolder`).
@@ -376,11 +438,8 @@ def _checked_options(options: dict[str, Any]) -> DesignOptions:
 
 
 def _check_prompt(prompt: str) -> str:
-    """The prompt as the run keeps it: `t2a._text.clean_text` (control characters and
+    """The prompt as the run keeps it: `t2a._text.clean_prompt` (control characters and
     escape sequences out, text that is not valid Unicode refused), never empty."""
-    from t2a._text import clean_text
+    from t2a._text import clean_prompt
 
-    text = clean_text(prompt, what="prompt", error=PromptError)
-    if not text:
-        raise PromptError("the prompt is empty; say what to build, e.g. 'make me a chair'")
-    return text
+    return clean_prompt(prompt)

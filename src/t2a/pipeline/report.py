@@ -1,17 +1,20 @@
-"""``report.html``: one self-contained page a person reads (images inlined, no network)."""
+"""``report.html``: one self-contained page a person reads (images inlined, no network).
+
+The page is rendered from a `t2a.pipeline.runstate.RunState`, the value the run
+folder is written from, never from files read back.
+"""
 
 from __future__ import annotations
 
 import base64
 import html
-import json
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from t2a._files import write_atomic
 
 if TYPE_CHECKING:
-    from t2a.pipeline.design import Design
+    from t2a.pipeline.runstate import RunState
 
 __all__ = ["data_uri", "render_report", "write_report"]
 
@@ -50,19 +53,13 @@ def _verdict(flag: bool | None, yes: str, no: str, unknown: str = "not checked")
     return f"<span class='ok'>{_e(yes)}</span>" if flag else f"<span class='bad'>{_e(no)}</span>"
 
 
-def _pictures(design: Design, assembly_png: bytes | None) -> str:
+def _pictures(state: RunState) -> str:
     figs = []
-    if design.images is not None:
-        figs.append((design.images.view, "shaded view (VLM task 1 input)"))
-        names = (
-            design.images.label_views.views
-            if design.images.label_views is not None
-            else [f"view {i + 1}" for i in range(len(design.images.labels))]
-        )
-        for png, name in zip(design.images.labels, names):
+    if state.images is not None:
+        figs.append((state.images.view, "shaded view (VLM task 1 input)"))
+        for png, name in zip(state.images.labels, state.label_names):
             figs.append((png, f"labeled faces, {name} (VLM tasks 2 and 3 input)"))
-    if assembly_png:
-        figs.append((assembly_png, "the assembly: cubes and panels"))
+    figs.append((state.assembly_png, "the assembly: cubes and panels"))
     return (
         "<div class='pics'>"
         + "".join(
@@ -74,8 +71,8 @@ def _pictures(design: Design, assembly_png: bytes | None) -> str:
     )
 
 
-def _assignment_section(design: Design) -> str:
-    a = design.assignment
+def _assignment_section(state: RunState) -> str:
+    a = state.assignment
     by = a.method + (f" ({a.provider}, {a.model})" if a.provider else "")
     out = [
         f"<p>Panels on labels <b>{_e(', '.join(map(str, a.labels)) or 'none')}</b>"
@@ -92,7 +89,7 @@ def _assignment_section(design: Design) -> str:
             ", ".join(map(str, r.labels)) or "none",
             ", ".join(r.parts) or "-",
         )
-        for r in design.history.revisions
+        for r in state.history.revisions
     ]
     out.append("<h3>History</h3>" + _table(rows, ("rev", "request", "by", "labels", "parts")))
     if a.exchanges:
@@ -101,11 +98,10 @@ def _assignment_section(design: Design) -> str:
     return "".join(out)
 
 
-def _faces_section(design: Design) -> str:
-    assert design.faces is not None
-    chosen = set(design.assignment.labels)
+def _faces_section(state: RunState) -> str:
+    chosen = set(state.assignment.labels)
     rows = []
-    for r in sorted(design.faces.regions, key=lambda r: (r.label is None, r.label or 0)):
+    for r in sorted(state.faces.regions, key=lambda r: (r.label is None, r.label or 0)):
         rows.append(
             (
                 r.label if r.label is not None else "-",
@@ -120,8 +116,8 @@ def _faces_section(design: Design) -> str:
     return _table(rows, header)
 
 
-def _stability_section(design: Design) -> str:
-    s = design.stability
+def _stability_section(state: RunState) -> str:
+    s = state.stability
     if s is None:
         return "<p class='muted'>not checked</p>"
     lines = [f"<p>{_verdict(s.stable, 'stands', 'does not stand')}: {_e(s.message)}</p>"]
@@ -134,14 +130,14 @@ def _stability_section(design: Design) -> str:
     return "".join(lines)
 
 
-def _robot_section(design: Design) -> str:
-    f = design.feasibility
+def _robot_section(state: RunState) -> str:
+    f = state.feasibility
     if f is None:
         return "<p class='muted'>The robot check was not run.</p>"
     text = f.summary()
     verdict = _verdict(f.ok, "the UR20 can build it", "the UR20 cannot build it as planned")
     out = f"<p>{verdict}</p><pre>{_e(text)}</pre>"
-    cell = design.options.cell
+    cell = state.options.cell
     if cell.turntable is not None and any(s.kind == "turn" for s in f.segments()):
         t = cell.turntable
         out += (
@@ -158,40 +154,40 @@ def _robot_section(design: Design) -> str:
     return out
 
 
-def render_report(design: Design, folder: Path) -> str:
-    """The HTML text of the report of a design whose run folder is ``folder``."""
-    summary = design.summary()
-    assembly = folder / "assembly.png"
-    bom_file = folder / "bom.json"
-    sim_file = folder / "simulation.json"
+def _rows(data: dict[str, Any]) -> list[tuple[str, Any]]:
+    """The scalar entries of ``data``, for a two-column table."""
+    return [(k, v) for k, v in data.items() if not isinstance(v, (dict, list))]
+
+
+def render_report(state: RunState) -> str:
+    """The HTML text of the report of a run."""
+    summary = state.summary
     parts = [
         "<!doctype html><html lang='en'><head><meta charset='utf-8'>",
-        f"<title>t2a: {_e(design.prompt)}</title><style>{_CSS}</style></head><body>",
-        f"<h1>{_e(design.prompt)}</h1>",
+        f"<title>t2a: {_e(state.prompt)}</title><style>{_CSS}</style></head><body>",
+        f"<h1>{_e(state.prompt)}</h1>",
         f"<p class='muted'>t2a run: {summary.get('cubes', 0)} cubes, "
         f"{summary.get('panels', 0)} panels, {summary.get('labels', 0)} labeled faces.</p>",
-        _pictures(design, assembly.read_bytes() if assembly.exists() else None),
+        _pictures(state),
         "<h2>Assignment</h2>",
-        _assignment_section(design),
+        _assignment_section(state),
         "<h2>Labeled faces</h2>",
-        _faces_section(design),
+        _faces_section(state),
+        "<h2>Bill of materials</h2>",
+        _table(_rows(state.bom.model_dump(mode="json")), ("item", "value")),
+        "<h2>Stability</h2>",
+        _stability_section(state),
+        "<h2>Robot</h2>",
+        _robot_section(state),
     ]
-    if bom_file.exists():
-        bom = json.loads(bom_file.read_text(encoding="utf-8"))
-        rows = [(k, v) for k, v in bom.items() if not isinstance(v, (dict, list))]
-        parts += ["<h2>Bill of materials</h2>", _table(rows, ("item", "value"))]
-    parts += ["<h2>Stability</h2>", _stability_section(design)]
-    parts += ["<h2>Robot</h2>", _robot_section(design)]
-    if sim_file.exists():
-        sim = json.loads(sim_file.read_text(encoding="utf-8"))
-        rows = [(k, v) for k, v in sim.items() if not isinstance(v, (dict, list))]
-        parts += ["<h2>Simulation</h2>", _table(rows, ("measure", "value"))]
-    timing_rows = [(k, f"{v:.3f}") for k, v in design.timings.items()]
+    if state.simulation is not None:
+        parts += ["<h2>Simulation</h2>", _table(_rows(state.simulation), ("measure", "value"))]
+    timing_rows = [(k, f"{v:.3f}") for k, v in state.timings.items()]
     parts += ["<h2>Stage timings</h2>", _table(timing_rows, ("stage", "seconds"))]
     parts.append("</body></html>")
     return "\n".join(parts)
 
 
-def write_report(design: Design, folder: Path) -> Path:
+def write_report(state: RunState, folder: Path) -> Path:
     """Write ``folder/report.html`` atomically and return its path."""
-    return write_atomic(folder / "report.html", render_report(design, folder))
+    return write_atomic(folder / "report.html", render_report(state))

@@ -14,10 +14,13 @@ A run folder holds (see ``docs/pipeline.md``)::
     feasibility.json the robot check and the checked motion that executors run
     program.script   URScript for the cell (only when the robot check passed, or forced;
                      none when the check was skipped)
+    simulation.json  the last simulation's measurements (after `t2a simulate`)
     vlm_log.jsonl    every model exchange (never an API key)
     report.html      what a person reads
 
-A save replaces the folder whole (`t2a.pipeline.runswap`): a failure or a
+Every file is serialized from one value, the design's
+`t2a.pipeline.runstate.RunState`, and the report is rendered from that value
+too. A save replaces the folder whole (`t2a.pipeline.runswap`): a failure or a
 killed process never leaves a half-written folder that looks whole, files a
 user added to the folder are kept, and one writer at a time holds the folder's
 lock (`t2a.pipeline.runlock`). A folder that is not empty and not a run folder
@@ -35,9 +38,10 @@ from typing import TYPE_CHECKING, Any
 
 from t2a.errors import RunFolderError, T2AError
 from t2a.models import LabeledFaces, VoxelGrid
-from t2a.pipeline.meshfile import mesh_from_glb, mesh_to_glb
+from t2a.pipeline.meshfile import mesh_from_glb
 from t2a.pipeline.options import DesignOptions
 from t2a.pipeline.runlock import lock_run
+from t2a.pipeline.runstate import FORMAT, FORMAT_VERSION, run_state
 from t2a.pipeline.runswap import (
     discard_staging,
     is_t2a_file,
@@ -58,41 +62,6 @@ __all__ = [
     "load_design",
     "save_design",
 ]
-
-FORMAT = "t2a-run"
-FORMAT_VERSION = 1
-
-
-def _label_file(index: int, view: str) -> str:
-    safe = "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in view)
-    return f"labels_{index + 1}_{safe}.png"
-
-
-def _design_json(design: Design, label_files: list[str]) -> dict[str, Any]:
-    import t2a
-
-    assert design.grid is not None and design.faces is not None
-    views = design.images.label_views if design.images is not None else None
-    return {
-        "format": FORMAT,
-        "format_version": FORMAT_VERSION,
-        "t2a_version": t2a.__version__,
-        "prompt": design.prompt,
-        "options": design.options.model_dump(mode="json"),
-        "timings": design.timings,
-        "history": design.history.to_dict(),
-        "grid": design.grid.model_dump(mode="json"),
-        "faces": design.faces.model_dump(mode="json"),
-        "label_files": label_files,
-        "label_views": (
-            views.model_dump(mode="json", exclude={"images"}) if views is not None else None
-        ),
-        "stability": (
-            design.stability.model_dump(mode="json") if design.stability is not None else None
-        ),
-        "feasible": design.feasible,
-        "summary": design.summary(),
-    }
 
 
 def save_design(
@@ -115,12 +84,9 @@ def save_design(
             ``force``), busy, or was changed by someone else since ``design``
             was loaded from it.
     """
-    from t2a.assembly.export import export_plan
-    from t2a.pipeline.program import write_program
     from t2a.pipeline.report import write_report
 
-    if design.grid is None or design.faces is None or design.plan is None:
-        raise RunFolderError("this design has not been planned yet; nothing to save")
+    state = run_state(design, force_program=force_program)
     folder = Path(folder).resolve()
     with lock_run(folder):
         recover(folder)
@@ -128,36 +94,15 @@ def save_design(
         _check_unchanged(design, folder)
         staging = new_staging(folder)
         try:
-            assert design.mesh is not None
-            (staging / "mesh.glb").write_bytes(mesh_to_glb(design.mesh))
-            label_files: list[str] = []
-            if design.images is not None:
-                (staging / "view.png").write_bytes(design.images.view)
-                names = (
-                    design.images.label_views.views
-                    if design.images.label_views is not None
-                    else tuple(str(i) for i in range(len(design.images.labels)))
-                )
-                for i, (png, view) in enumerate(zip(design.images.labels, names)):
-                    label_files.append(_label_file(i, view))
-                    (staging / label_files[-1]).write_bytes(png)
-            export_plan(design.plan, staging, picture=True)
-            if design.feasibility is not None:
-                (staging / "feasibility.json").write_text(
-                    design.feasibility.model_dump_json(), encoding="utf-8"
-                )
-            if design.vlm_log.exists():
-                shutil.copyfile(design.vlm_log, staging / "vlm_log.jsonl")
-            if design.feasible or (design.feasible is False and force_program):
-                write_program(design, staging / "program.script", force=force_program)
-            text = json.dumps(_design_json(design, label_files), indent=1)
-            (staging / "design.json").write_text(text, encoding="utf-8")
-            write_report(design, staging)
+            files = state.files()
+            for name, data in files.items():
+                (staging / name).write_bytes(data)
+            write_report(state, staging)
             swap_into_place(staging, folder)
         except BaseException:
             discard_staging(folder)
             raise
-    design.saved_as = (folder, _digest(text.encode("utf-8")))
+    design.saved_as = (folder, _digest(files["design.json"]))
     return folder
 
 
@@ -264,6 +209,20 @@ def _timings(folder: Path, value: Any) -> dict[str, float]:
     return {str(k): float(v) for k, v in value.items()}
 
 
+def _simulation(folder: Path) -> dict[str, Any]:
+    """The measurements of ``simulation.json``: a JSON object."""
+    try:
+        data = json.loads((folder / "simulation.json").read_bytes().decode("utf-8"))
+    except ValueError:  # not UTF-8, not JSON
+        data = None
+    if not isinstance(data, dict):
+        raise RunFolderError(
+            f"{folder}/simulation.json is damaged (a JSON object expected); "
+            f"simulate the design again (`t2a simulate`)"
+        )
+    return data
+
+
 def load_design(cls: type[Design], folder: Path) -> Design:
     """Read a run folder written by `save_design` (no stage is re-run).
 
@@ -310,6 +269,8 @@ def _read_design(cls: type[Design], folder: Path) -> Design:
             design.feasibility = FeasibilityReport.model_validate_json(
                 (folder / "feasibility.json").read_bytes()
             )
+        if (folder / "simulation.json").exists():
+            design.simulation = _simulation(folder)
     except FileNotFoundError as exc:
         raise RunFolderError(
             f"{folder} is incomplete: {Path(exc.filename).name} is missing; re-run the design"

@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from t2a._files import write_atomic
-from t2a.errors import FeasibilityError
 from t2a.pipeline.runlock import lock_run
 
 if TYPE_CHECKING:
@@ -17,28 +15,26 @@ __all__ = ["simulate_design"]
 
 
 def simulate_design(design: Design, folder: Path, *, gif: Path | None = None) -> dict[str, Any]:
-    """Simulate ``design`` and record the result in ``folder/simulation.json`` and the report.
+    """Simulate ``design`` (`Design.execute` with ``pybullet``) and record the result in
+    ``design.simulation``, ``folder/simulation.json`` and the report.
 
     Returns:
         The measurements: ``ok``, ``message`` and the executor's ``stats``
         (placement errors, settling, real-time factor).
+
+    Raises:
+        FeasibilityError: the design skipped the robot check.
     """
     from t2a.pipeline.report import write_report
-    from t2a.plugins import get_executor
+    from t2a.pipeline.runstate import run_state
 
-    if design.feasibility is None:
-        raise FeasibilityError(
-            "this design skipped the robot check; simulate needs the checked motion "
-            "(run it without --no-check)"
-        )
     options: dict[str, Any] = {}
     if gif is not None:
         options["gif"] = str(gif)
-    report = get_executor("pybullet").execute(
-        design.plan, design.options.cell, design.feasibility, **options
-    )
-    result = {"ok": report.ok, "message": report.message, **report.stats}
+    report = design.execute("pybullet", **options)
+    design.simulation = {"ok": report.ok, "message": report.message, **report.stats}
+    state = run_state(design)
     with lock_run(folder):
-        write_atomic(folder / "simulation.json", json.dumps(result, indent=2))
-        write_report(design, folder)
-    return result
+        write_atomic(folder / "simulation.json", state.simulation_json())
+        write_report(state, folder)
+    return design.simulation

@@ -1,9 +1,11 @@
 """Base classes of the five backend kinds.
 
 A backend is a small object with a ``name`` (unique within its kind), a
-one-line ``description`` and a typed nested ``Options`` model
-(``extra="forbid"``) for its keyword options. Subclass the kind's base class
-and implement its one method; later stages call only that method.
+one-line ``description``, a typed nested ``Options`` model
+(``extra="forbid"``, each field with a ``description``) for its keyword
+options, and, when it needs an optional dependency, the modules it
+``requires`` and the t2a ``extra`` that installs them. Subclass the kind's
+base class and implement its one method; later stages call only that method.
 
 The base classes guard the methods a subclass implements: an exception that is
 not a `t2a.T2AError` becomes a `t2a.StageError` naming the stage and the
@@ -14,6 +16,7 @@ usable `t2a.Mesh`. A `T2AError` raised on purpose passes unchanged.
 from __future__ import annotations
 
 import functools
+import importlib.util
 import inspect
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
@@ -35,6 +38,11 @@ class Backend(ABC):
     name: ClassVar[str]
     #: One line for `t2a plugins`.
     description: ClassVar[str] = ""
+    #: Modules the backend imports when it runs (``("google.genai",)``); while one
+    #: is not installed the backend is listed as unavailable.
+    requires: ClassVar[tuple[str, ...]] = ()
+    #: The t2a extra that installs ``requires``: ``pip install "t2a[EXTRA]"``.
+    extra: ClassVar[str] = ""
     #: The methods of the kind that subclasses implement; each is guarded.
     _calls: ClassVar[tuple[str, ...]] = ()
     #: The stage a failure of this kind is reported under (`t2a.StageError.stage`).
@@ -58,6 +66,11 @@ class Backend(ABC):
                 f"bad option for {self.kind} {self.name!r}: {problems} (its options: {known})"
             ) from None
 
+    @classmethod
+    def missing(cls) -> tuple[str, ...]:
+        """The modules of ``requires`` that are not installed (looked up, not imported)."""
+        return tuple(module for module in cls.requires if not _installed(module))
+
     def __init_subclass__(cls, **kwargs: Any) -> None:
         """Guard the kind's methods (``_calls``) that this subclass defines."""
         super().__init_subclass__(**kwargs)
@@ -78,6 +91,14 @@ class Backend(ABC):
         origin = origin_of(self)
         name = getattr(self, "name", type(self).__name__)
         return f"{self.kind} {name!r}" + (f" (from {origin})" if origin else "")
+
+
+def _installed(module: str) -> bool:
+    """True when ``module`` can be imported (its parent packages are imported to tell)."""
+    try:
+        return importlib.util.find_spec(module) is not None
+    except ImportError:  # a parent package is missing
+        return False
 
 
 def _guarded(method: Callable[..., Any]) -> Callable[..., Any]:
@@ -151,6 +172,16 @@ class VLM(Backend):
         """Send a system text, a user text with PNG images, and earlier
         ``(role, text)`` turns; return the model's reply text."""
 
+    def model_name(self, options: Any) -> str | None:
+        """The model that ``options`` (validated by `parse_options`) select, as
+        recorded in the log and the `t2a.Assignment`; None when it names none.
+
+        By default the ``model`` option, for backends whose ``Options`` have one;
+        a provider with a default model returns that when the option is unset.
+        """
+        model = getattr(options, "model", None)
+        return model if isinstance(model, str) else None
+
 
 class Renderer(Backend):
     """Pictures for people and for the VLM."""
@@ -174,6 +205,10 @@ class Assigner(Backend):
     kind = "assigner"
     _calls = ("assign",)
     _stage = "assign"
+    #: Whether it can revise an assignment after feedback. `t2a.feedback` hands
+    #: a request for one that cannot (the ``rule`` and ``random`` baselines) to
+    #: the ``heuristic``.
+    revises: ClassVar[bool] = True
 
     @abstractmethod
     def assign(self, context: Any) -> Any:

@@ -21,10 +21,13 @@ is never called, so it gives a `t2a.T2AWarning` saying so.
 from __future__ import annotations
 
 import importlib
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
 import pluggy
+from pydantic.fields import FieldInfo
+from pydantic_core import to_jsonable_python
 
 from t2a.errors import BackendClashError, PluginError, UnknownBackendError, one_line, short_repr
 from t2a.plugins import hookspecs
@@ -35,6 +38,7 @@ __all__ = [
     "BUILTIN_PLUGINS",
     "BackendInfo",
     "BrokenPlugin",
+    "OptionInfo",
     "get_assigner",
     "get_backend",
     "get_executor",
@@ -74,14 +78,73 @@ class BackendInfo:
     description: str
     backend: Backend
 
-    def as_dict(self) -> dict[str, str]:
-        """Kind, name, origin and description, for `t2a plugins --json`."""
-        return {
+    @property
+    def missing(self) -> tuple[str, ...]:
+        """The modules the backend requires that are not installed (none: it is available)."""
+        return self.backend.missing()
+
+    @property
+    def install(self) -> str | None:
+        """What to run to make an unavailable backend available; None when it is."""
+        if not self.missing:
+            return None
+        extra = self.backend.extra
+        return f'pip install "t2a[{extra}]"' if extra else "pip install " + " ".join(self.missing)
+
+    def options(self) -> list[OptionInfo]:
+        """The fields of the backend's ``Options`` model, in their order."""
+        return [OptionInfo.of(n, f) for n, f in self.backend.Options.model_fields.items()]
+
+    def as_dict(self, *, options: bool = False) -> dict[str, Any]:
+        """Kind, name, origin and description, for `t2a plugins --json`; for an
+        unavailable backend also ``missing`` and ``install``; with ``options``, its
+        ``options`` (`OptionInfo.as_dict`)."""
+        out: dict[str, Any] = {
             "kind": self.kind,
             "name": self.name,
             "origin": self.origin,
             "description": self.description,
         }
+        if self.missing:
+            out.update(missing=list(self.missing), install=self.install)
+        if options:
+            out["options"] = [o.as_dict() for o in self.options()]
+        return out
+
+
+@dataclass(frozen=True)
+class OptionInfo:
+    """One keyword option of a backend: a field of its ``Options`` model."""
+
+    name: str
+    type: str
+    required: bool
+    default: Any
+    description: str
+
+    @classmethod
+    def of(cls, name: str, field: FieldInfo) -> OptionInfo:
+        """The option of a pydantic field (a default factory is called for its value)."""
+        required = field.is_required()
+        default = None if required else field.get_default(call_default_factory=True)
+        return cls(name, _type_name(field.annotation), required, default, field.description or "")
+
+    def as_dict(self) -> dict[str, Any]:
+        """Name, type, required, default (as JSON) and description."""
+        return {
+            "name": self.name,
+            "type": self.type,
+            "required": self.required,
+            "default": to_jsonable_python(self.default, fallback=repr),
+            "description": self.description,
+        }
+
+
+def _type_name(annotation: Any) -> str:
+    """``int``, ``str | None``, ``tuple[float, ...]``: a type as it is written."""
+    if isinstance(annotation, type) and not getattr(annotation, "__args__", None):
+        return annotation.__name__
+    return re.sub(r"\b(typing|collections\.abc|pathlib|t2a(\.\w+)*)\.", "", str(annotation))
 
 
 @dataclass(frozen=True)

@@ -42,6 +42,7 @@ class AnthropicVLM(HostedVLM):
     key_env: ClassVar[tuple[str, ...]] = ("ANTHROPIC_API_KEY",)
     default_model: ClassVar[str] = "claude-sonnet-4-5"
     extra: ClassVar[str] = "anthropic"
+    requires: ClassVar[tuple[str, ...]] = ("anthropic",)
 
     def client(self, key: str | None, opts: HostedOptions) -> Any:
         anthropic = self.import_sdk("anthropic")

@@ -344,15 +344,13 @@ class HostedVLM(VLM):
     key_env: ClassVar[tuple[str, ...]] = ()
     #: Model used when the ``model`` option is not given.
     default_model: ClassVar[str] = ""
-    #: The pip extra that installs the SDK.
-    extra: ClassVar[str] = ""
 
     def __init__(self) -> None:
         self.sleep: Callable[[float], None] = time.sleep
 
-    def model_name(self, opts: HostedOptions) -> str:
-        """The model the options select."""
-        return opts.model or self.default_model
+    def model_name(self, options: HostedOptions) -> str:
+        """The model the options select: the ``model`` option, else `default_model`."""
+        return options.model or self.default_model
 
     def key(self, opts: HostedOptions) -> str | None:
         """The API key for these options (`ProviderError` naming the variable if unset)."""

@@ -30,6 +30,7 @@ class GeminiVLM(HostedVLM):
     key_env: ClassVar[tuple[str, ...]] = ("GEMINI_API_KEY", "GOOGLE_API_KEY")
     default_model: ClassVar[str] = "gemini-2.5-pro"
     extra: ClassVar[str] = "gemini"
+    requires: ClassVar[tuple[str, ...]] = ("google.genai",)
 
     def client(self, key: str | None, opts: HostedOptions) -> Any:
         genai = self.import_sdk("google.genai")

@@ -36,6 +36,7 @@ class OpenAIVLM(HostedVLM):
     key_env: ClassVar[tuple[str, ...]] = ("OPENAI_API_KEY",)
     default_model: ClassVar[str] = "gpt-4o"
     extra: ClassVar[str] = "openai"
+    requires: ClassVar[tuple[str, ...]] = ("openai",)
 
     def key(self, opts: HostedOptions) -> str | None:
         """The key; with a custom ``base_url`` and no key set, a placeholder."""

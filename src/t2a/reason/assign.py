@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from t2a._text import clean_text
-from t2a.errors import AssignmentError, PromptError
+from t2a._text import clean_prompt, clean_request
+from t2a.errors import AssignmentError
 from t2a.models import Assignment, LabeledFaces, Mesh, VoxelGrid
 from t2a.plugins import get_assigner
 from t2a.reason.context import AssignContext, Images
@@ -73,17 +73,12 @@ def assign(
         revision 0 of the assignment, with its method and reasons in ``notes``.
 
     Raises:
-        PromptError: the prompt is not a string, or is empty.
+        PromptError: the prompt is not a string, is not valid text or is empty
+            (`t2a._text.clean_prompt`; it is kept cleaned).
         AssignmentError: the assigner failed or chose labels that do not exist.
         UnknownBackendError: no assigner is called ``method``.
     """
-    if not isinstance(prompt, str):
-        raise PromptError(
-            f"the prompt must be a string describing the object, e.g. 'make me a chair'; "
-            f"got {type(prompt).__name__}"
-        )
-    if not prompt.strip():
-        raise PromptError("the prompt is empty; describe the object, e.g. 'make me a chair'")
+    prompt = clean_prompt(prompt)
     _check_faces(faces)
     backend = get_assigner(method)
     context = AssignContext(
@@ -136,18 +131,7 @@ def feedback(
             message suggests phrasings), or names parts or labels the object does not
             have, or parts the robot cannot reach.
     """
-    if not isinstance(text, str):
-        raise AssignmentError(
-            "the feedback request must be a string saying what to change, e.g. 'panels only "
-            f"on the seat'; got {type(text).__name__} (the order is feedback(previous, text, "
-            "faces))"
-        )
-    text = clean_text(text, what="feedback request", error=AssignmentError)
-    if not text:
-        raise AssignmentError(
-            "the feedback request is empty; say what to change, for example "
-            "'panels only on the seat' or 'no panels on the backrest'"
-        )
+    text = clean_request(text)
     _check_faces(faces)
     if not isinstance(previous, Assignment):
         raise AssignmentError(
@@ -162,7 +146,7 @@ def feedback(
     name = method or previous.method
     backend = get_assigner(name)
     handed = None
-    if not getattr(backend, "revises", True):
+    if not backend.revises:
         handed = f"{name} does not revise assignments; the {FALLBACK_REVISER} read the request"
         if options:
             handed += f" (the options for {name}, {', '.join(sorted(options))}, do not apply)"

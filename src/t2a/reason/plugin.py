@@ -13,7 +13,7 @@ __all__ = ["register_assigners"]
 def register_assigners(register: Any) -> None:
     """Register the offline heuristic and the paper's two baselines."""
     from t2a.reason.baselines import RandomAssigner, RuleAssigner
-    from t2a.reason.heuristic import HeuristicAssigner
+    from t2a.reason.heuristic.assigner import HeuristicAssigner
 
     register(HeuristicAssigner())
     register(RuleAssigner())

@@ -4,17 +4,19 @@
 the URDF, the gripper boxes and the held component (fixed to the wrist 3
 joint), and in the cell the plate, the S0 feeder with the cube waiting on it,
 the S1 stack with its top panel, and every component of the plan. Which of
-them take part changes along the build (`set_state`): components already placed
-are obstacles, the held one moves with the gripper, the source part sits on
-its source until picked.
+them take part changes along the build: a `SceneState` value says it
+(components already placed are obstacles, the held one moves with the gripper,
+the source part sits on its source until picked) and `CollisionScene.set_state`
+stands the scene so, rebuilding nothing when that state is already in force.
 
 Geometry is checked with coal through Pinocchio (`pinocchio.computeCollision`)
-on the candidate pairs a vectorized bounding-sphere test leaves. Boxes of
+on the candidate pairs a vectorized bounding-sphere test leaves
+(`t2a.robot.spheres`). Boxes of
 components are shrunk by ``margin`` on every side, so parts that touch flush
 (a cube on the plate, two cubes side by side) do not count as colliding,
 while anything that overlaps by more than ``2 * margin`` does. The one
 exception is `CollisionScene.excuse`: panels the plan itself puts into each
-other at an inside corner.
+other at an inside corner (`t2a.robot.corners`).
 """
 
 from __future__ import annotations
@@ -22,16 +24,21 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import coal
 import numpy as np
 import pinocchio as pin
 
 from t2a.models import Cell, Component, ComponentLibrary
-from t2a.robot.gripper import grasp_offset, gripper_shape, held_size
-from t2a.robot.kinematics import URArm, pose_to_matrix
+from t2a.robot.corners import inside_corners
+from t2a.robot.frames import held_size, pose_to_matrix, table_turn
+from t2a.robot.gripper import gripper_shape
+from t2a.robot.kinematics import URArm
+from t2a.robot.spheres import cover, half_extents, self_pairs
+from t2a.robot.state import SceneState
 
-__all__ = ["CollisionScene", "Contact", "inside_corners", "table_turn"]
+__all__ = ["CollisionScene", "Contact", "SceneState", "inside_corners", "table_turn"]
 
 
 @dataclass(frozen=True)
@@ -45,42 +52,13 @@ class Contact:
         return f"{self.robot} hits {self.obstacle}"
 
 
-def table_turn(angle: float) -> np.ndarray:
-    """The turntable's turn by ``angle`` (rad) about the build z axis (4x4).
-
-    A point of the structure at ``p`` in the build frame is at ``table_turn(angle) @ p``
-    in the cell frame.
-    """
-    c, s = math.cos(angle), math.sin(angle)
-    out = np.eye(4)
-    out[:2, :2] = [[c, -s], [s, c]]
-    return out
-
-
-def _half_extents(geom: coal.CollisionGeometry) -> np.ndarray:
-    """Half extents (m) of a box, or of the box around a z-axis cylinder, in its own frame."""
+def _shape(geom: coal.CollisionGeometry) -> tuple[str, tuple[float, ...]]:
+    """A coal box or cylinder as `t2a.robot.spheres` takes it: kind and size (m)."""
     if isinstance(geom, coal.Cylinder):
-        r = float(geom.radius)
-        return np.array([r, r, float(geom.halfLength)])
-    return np.asarray(geom.halfSide, float)
-
-
-def _spheres(obj: pin.GeometryObject) -> tuple[np.ndarray, np.ndarray]:
-    """Spheres covering a box or cylinder, in the object's frame: centres (n, 3), radii (n,)."""
-    geom = obj.geometry
-    if isinstance(geom, coal.Cylinder):
-        axis, half, cross = 2, float(geom.halfLength), float(geom.radius)
-    elif isinstance(geom, coal.Box):
-        hs = np.asarray(geom.halfSide, float)
-        axis = int(np.argmax(hs))
-        half = float(hs[axis])
-        cross = float(np.linalg.norm(np.delete(hs, axis)))
-    else:  # pragma: no cover - only boxes and cylinders are built
-        raise TypeError(f"no sphere cover for {type(geom).__name__}")
-    n = max(1, math.ceil(half / max(cross, 1e-6)))
-    centres = np.zeros((n, 3))
-    centres[:, axis] = -half + (2 * np.arange(n) + 1) * half / n
-    return centres, np.full(n, math.hypot(cross, half / n))
+        return "cylinder", (float(geom.radius), float(geom.halfLength))
+    if isinstance(geom, coal.Box):
+        return "box", tuple(np.asarray(geom.halfSide, float).tolist())
+    raise TypeError(f"no sphere cover for {type(geom).__name__}")  # pragma: no cover
 
 
 class CollisionScene:
@@ -109,39 +87,11 @@ class CollisionScene:
         self.world_build = arm.world_base.homogeneous @ np.linalg.inv(
             pose_to_matrix(cell.base_pose)
         )
-        joint6 = arm.model.getJointId("wrist_3_joint")
-        self._joint6 = joint6
         self._tool_in_joint = arm.model.frames[arm.tool_frame].placement.homogeneous
         self.tool_tcp = pose_to_matrix(cell.gripper.tcp)
         links = list(range(gm.ngeoms))
-        self._wrist_links = [i for i in links if gm.geometryObjects[i].parentJoint >= 5]
-        # gripper boxes, fixed to wrist 3
-        shape = gripper_shape(cell.gripper)
-        self._gripper = []
-        for k, (size, pose) in enumerate(shape.boxes(cell.gripper, cell.gripper.open_width)):
-            placement = self._tool_in_joint @ self.tool_tcp @ pose
-            self._gripper.append(self._add(f"gripper_{k}", joint6, placement, size))
-        # held parts: one box per kind, placement set per grasp
-        self._held = {
-            kind: self._add(
-                f"held_{kind}", joint6, np.eye(4), held_size(kind, library) - 2 * margin
-            )
-            for kind in ("structural", "panel")
-        }
-        # environment
-        t = cell.plate_thickness
-        plate = np.eye(4)
-        plate[2, 3] = -t / 2 - margin
-        if cell.turntable is None:
-            w, d = cell.plate_size
-            self._plate = self._env("plate", plate, np.array([w, d, t]))
-        else:  # the turntable's round top, the same at every angle
-            disc = coal.Cylinder(cell.turntable.radius, t)
-            self._plate = int(
-                self.geom_model.addGeometryObject(
-                    pin.GeometryObject("plate", 0, 0, pin.SE3(self.world_build @ plate), disc)
-                )
-            )
+        self._build_tool(arm.model.getJointId("wrist_3_joint"))
+        self._build_plate()
         self._source: dict[int, tuple[int, int]] = {}
         self._build_sources()
         self._component_poses = [pose_to_matrix(c.pose) for c in components]
@@ -151,6 +101,62 @@ class CollisionScene:
             for i, (c, pose) in enumerate(zip(components, self._component_poses))
         ]
         self.table_angle = 0.0
+        self._build_pairs(links)
+        self.geom_data = pin.GeometryData(gm)
+        for req in self.geom_data.collisionRequests:
+            # Pinocchio's defaults (no contact, cached GJK guess) miss coincident boxes
+            req.enable_contact = True
+            req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
+        self._names = [g.name for g in gm.geometryObjects]
+        self._excused: set[tuple[int, int]] = set()
+        self._local_spheres = {
+            i: cover(*_shape(gm.geometryObjects[i].geometry)) for i in range(gm.ngeoms)
+        }
+        self._active = np.zeros(gm.ngeoms, dtype=bool)
+        self._active[links] = True
+        self._active[self._gripper] = True
+        self._active[self._plate] = True
+        self._state: SceneState | None = None  # the state in force
+        self.set_state(SceneState())
+
+    # --- building ---------------------------------------------------------
+    def _build_tool(self, joint6: int) -> None:
+        """The gripper boxes and one held-part box per kind, fixed to wrist 3."""
+        gripper, lib = self.cell.gripper, self.library
+        shape = gripper_shape(gripper)
+        self._gripper = []
+        for k, (size, pose) in enumerate(shape.boxes(gripper, gripper.open_width)):
+            placement = self._tool_in_joint @ self.tool_tcp @ pose
+            self._gripper.append(self._add(f"gripper_{k}", joint6, placement, size))
+        # the held part's placement is set per grasp (set_state)
+        self._held = {
+            kind: self._add(
+                f"held_{kind}", joint6, np.eye(4), held_size(kind, lib) - 2 * self.margin
+            )
+            for kind in ("structural", "panel")
+        }
+
+    def _build_plate(self) -> None:
+        """The square plate, or the turntable's round top (the same at every angle)."""
+        cell = self.cell
+        t = cell.plate_thickness
+        plate = np.eye(4)
+        plate[2, 3] = -t / 2 - self.margin
+        if cell.turntable is None:
+            w, d = cell.plate_size
+            self._plate = self._env("plate", plate, np.array([w, d, t]))
+            return
+        disc = coal.Cylinder(cell.turntable.radius, t)
+        self._plate = int(
+            self.geom_model.addGeometryObject(
+                pin.GeometryObject("plate", 0, 0, pin.SE3(self.world_build @ plate), disc)
+            )
+        )
+
+    def _build_pairs(self, links: list[int]) -> None:
+        """Robot-obstacle pairs, and the self pairs: tool against the upper arm, wrist
+        against the shoulder."""
+        gm = self.geom_model
         robot = self._robot_objects()
         env = [self._plate, *[i for pair in self._source.values() for i in pair]]
         env += self._components
@@ -161,30 +167,16 @@ class CollisionScene:
             for e in env:
                 self._pair(r, e)
         joint_of = [g.parentJoint for g in gm.geometryObjects]
+        self._joint_of = np.array(joint_of)
+        wrist = [i for i in links if joint_of[i] >= 5]
         self._self_pairs: list[tuple[int, int]] = []
         for r in (*self._gripper, *self._held.values()):
             self._self_pairs += [(r, link) for link in links if joint_of[link] <= 3]
-        for r in self._wrist_links:
+        for r in wrist:
             self._self_pairs += [(r, link) for link in links if joint_of[link] <= 2]
         for a, b in self._self_pairs:
             self._pair(a, b)
-        self.geom_data = pin.GeometryData(gm)
-        for req in self.geom_data.collisionRequests:
-            # Pinocchio's defaults (no contact, cached GJK guess) miss coincident boxes
-            req.enable_contact = True
-            req.gjk_initial_guess = coal.GJKInitialGuess.DefaultGuess
-        self._names = [g.name for g in gm.geometryObjects]
-        self._excused: set[tuple[int, int]] = set()
-        self._joint_of = np.array(joint_of)
-        self._local_spheres = {i: _spheres(gm.geometryObjects[i]) for i in range(gm.ngeoms)}
-        self._active = np.zeros(gm.ngeoms, dtype=bool)
-        self._active[links] = True
-        self._active[self._gripper] = True
-        self._active[self._plate] = True
-        self._state: tuple[object, ...] | None = None  # the last set_state's arguments
-        self.set_state(placed=0, holding=None, source_parts=True, stack_picked=0)
 
-    # --- building ---------------------------------------------------------
     def _add(self, name: str, joint: int, placement: np.ndarray, size: np.ndarray) -> int:
         size = np.maximum(np.asarray(size, float), 1e-4)
         obj = pin.GeometryObject(name, joint, 0, pin.SE3(placement), coal.Box(*size))
@@ -202,7 +194,6 @@ class CollisionScene:
         table = s0.copy()
         table[2, 3] = (top + floor) / 2 - m
         part = s0.copy()
-        self._s0_table = table
         self._source[0] = (
             self._env("S0 feeder", table, np.array([0.3, 0.3, max(top - floor, 0.01)])),
             self._env("cube waiting at S0", part, held_size("structural", lib) - 2 * m),
@@ -211,10 +202,8 @@ class CollisionScene:
         s1 = pose_to_matrix(cell.s1_pose)
         w, h = lib.panel_size
         height = cell.s1_count * lib.panel_thickness
-        stack = s1.copy()
-        self._s1_stack = stack
         self._source[1] = (
-            self._env("S1 stack", stack, np.array([w, h, height])),
+            self._env("S1 stack", s1.copy(), np.array([w, h, height])),
             self._env("top panel of S1", s1, held_size("panel", lib) - 2 * m),
         )
 
@@ -236,59 +225,41 @@ class CollisionScene:
         self._pair_index[a, b] = self._pair_index[b, a] = idx
 
     # --- state ------------------------------------------------------------
-    def set_state(
-        self,
-        *,
-        placed: int,
-        holding: tuple[str, np.ndarray] | None,
-        source_parts: bool | tuple[bool, bool],
-        stack_picked: int,
-        table: float = 0.0,
-    ) -> None:
-        """Choose what takes part in the next checks.
+    def set_state(self, state: SceneState | None = None, **fields: Any) -> None:
+        """Stand the scene in ``state`` for the next checks (nothing to do if it is in force).
 
         Args:
-            placed: components ``0 .. placed-1`` stand in the structure.
-            holding: ``(kind, T_tcp_part)`` of the part in the gripper, or ``None``.
-            source_parts: whether the parts waiting at S0 and S1 are there.
-            stack_picked: panels already taken from S1 (the stack is that much lower).
-            table: the turntable angle (rad): the structure stands turned by it.
+            state: what takes part; instead of it, its fields may be given as the
+                keywords of `SceneState.of` (``placed``, ``holding``, ``source_parts``,
+                ``stack_picked``, ``table``).
         """
-        parts = (source_parts, source_parts) if isinstance(source_parts, bool) else source_parts
-        key = (
-            placed,
-            None if holding is None else (holding[0], np.asarray(holding[1], float).tobytes()),
-            tuple(map(bool, parts)),
-            stack_picked,
-            table,
-        )
-        if key == self._state:
+        if state is None:
+            state = SceneState.of(**fields)
+        if state == self._state:
             return  # the scene stands as asked
-        self._state = key
+        self._state = state
         gm = self.geom_model
-        self._set_table(table)
+        self._set_table(state.table)
         comps = np.array(self._components, dtype=int)
         self._active[comps] = False
-        self._active[comps[:placed]] = True
+        self._active[comps[: state.placed]] = True
         for kind, idx in self._held.items():
-            self._active[idx] = holding is not None and holding[0] == kind
-            if holding is not None and holding[0] == kind:
-                placement = self._tool_in_joint @ self.tool_tcp @ holding[1]
+            self._active[idx] = state.held == kind
+            if state.held == kind:
+                placement = self._tool_in_joint @ self.tool_tcp @ state.held_matrix
                 gm.geometryObjects[idx].placement = pin.SE3(placement)
         lib, m = self.library, self.margin
-        drop = stack_picked * lib.panel_thickness
-        s1 = pose_to_matrix(self.cell.s1_pose)
-        s1[2, 3] -= drop
+        s1 = pose_to_matrix(self.cell.pick_pose(1, state.stack_picked, lib.panel_thickness))
         height = self.cell.s1_count * lib.panel_thickness
         stack = s1.copy()
         stack[2, 3] -= lib.panel_thickness / 2 + height / 2 + m
         stack_id, top_id = self._source[1]
         gm.geometryObjects[stack_id].placement = pin.SE3(self.world_build @ stack)
         gm.geometryObjects[top_id].placement = pin.SE3(self.world_build @ s1)
-        for s, (base_id, part_id) in self._source.items():
+        for source, (base_id, part_id) in self._source.items():
             self._active[base_id] = True
-            self._active[part_id] = bool(parts[s])
-        if stack_picked >= self.cell.s1_count:
+            self._active[part_id] = state.source_parts[source]
+        if state.stack_picked >= self.cell.s1_count:
             self._active[top_id] = False
         self._refresh()
 
@@ -379,7 +350,7 @@ class CollisionScene:
         lo, hi = [], []
         for e in env:
             m = self.geom_data.oMg[int(e)]
-            half = np.abs(m.rotation) @ _half_extents(gm.geometryObjects[int(e)].geometry)
+            half = np.abs(m.rotation) @ half_extents(*_shape(gm.geometryObjects[int(e)].geometry))
             lo.append(m.translation - half)
             hi.append(m.translation + half)
         self._env_lo = np.array(lo).reshape(-1, 3)
@@ -416,42 +387,17 @@ class CollisionScene:
             ]
         )
         self._self_active = [(a, b) for a, b in self._self_pairs if self._active[a]]
-        # self pairs as flat sphere-index pairs into [moving spheres, fixed spheres]
-        owner = self._sphere_owner
-        n_moving = len(owner)
-        fixed_c: list[np.ndarray] = []
-        fixed_r: list[np.ndarray] = []
-        fixed_at: dict[int, np.ndarray] = {}
-        ia_all: list[np.ndarray] = []
-        ib_all: list[np.ndarray] = []
-        starts: list[int] = []
-        pairs: list[tuple[int, int]] = []
-        for a, b in self._self_active:
-            ia = np.nonzero(owner == a)[0]
-            if self._joint_of[b] == 0:
-                if b not in fixed_at:
-                    c, rad = self._local_spheres[b]
-                    m = gm.geometryObjects[b].placement.homogeneous
-                    at = n_moving + int(sum(len(x) for x in fixed_r))
-                    fixed_at[b] = np.arange(at, at + len(rad))
-                    fixed_c.append(c @ m[:3, :3].T + m[:3, 3])
-                    fixed_r.append(rad)
-                ib = fixed_at[b]
-            else:
-                ib = np.nonzero(owner == b)[0]
-            if not len(ia) or not len(ib):
-                continue
-            ii, jj = np.meshgrid(ia, ib, indexing="ij")
-            starts.append(int(sum(len(x) for x in ia_all)))
-            ia_all.append(ii.ravel())
-            ib_all.append(jj.ravel())
-            pairs.append((a, b))
-        self._fixed_c = np.concatenate(fixed_c) if fixed_c else np.zeros((0, 3))
-        self._all_r = np.concatenate([self._sphere_radius, *fixed_r])
-        self._self_i = np.concatenate(ia_all) if ia_all else np.zeros(0, int)
-        self._self_j = np.concatenate(ib_all) if ib_all else np.zeros(0, int)
-        self._self_starts = np.array(starts, dtype=int)
-        self._self_pairs_active = pairs
+        self._self = self_pairs(
+            self._sphere_owner, self._sphere_radius, self._self_active, self._fixed_spheres
+        )
+
+    def _fixed_spheres(self, obj: int) -> tuple[np.ndarray, np.ndarray] | None:
+        """The spheres of a fixed object in the world (centres, radii); None if it moves."""
+        if self._joint_of[obj] != 0:
+            return None
+        c, rad = self._local_spheres[obj]
+        m = self.geom_model.geometryObjects[obj].placement.homogeneous
+        return c @ m[:3, :3].T + m[:3, 3], rad
 
     def _sphere_centres(self, q: np.ndarray) -> np.ndarray:
         data = self.arm.data
@@ -515,13 +461,14 @@ class CollisionScene:
             if len(rows):
                 keys = np.unique(owner[rows] * 100000 + self._env_active[cols])
                 candidates = [(int(k // 100000), int(k % 100000)) for k in keys]
-        if len(self._self_starts):
-            all_c = np.concatenate([centres, self._fixed_c])
-            d = np.linalg.norm(all_c[self._self_i] - all_c[self._self_j], axis=1)
-            g = d - self._all_r[self._self_i] - self._all_r[self._self_j]
-            per_pair = np.minimum.reduceat(g, self._self_starts)
+        sp = self._self
+        if len(sp.starts):
+            all_c = np.concatenate([centres, sp.fixed_centres])
+            d = np.linalg.norm(all_c[sp.first] - all_c[sp.second], axis=1)
+            g = d - sp.radii[sp.first] - sp.radii[sp.second]
+            per_pair = np.minimum.reduceat(g, sp.starts)
             hit = per_pair <= 0
-            candidates += [self._self_pairs_active[k] for k in np.nonzero(hit)[0]]
+            candidates += [sp.pairs[k] for k in np.nonzero(hit)[0]]
             if (~hit).any():
                 clearance = min(clearance, float(per_pair[~hit].min()) / 2)  # both ends move
         if not candidates:
@@ -542,59 +489,3 @@ class CollisionScene:
     def collisions(self, q: np.ndarray, *, first: bool = True) -> list[Contact]:
         """Colliding pairs at joint values ``q`` (rad); only the first when ``first``."""
         return self.probe(q, first=first)[1]
-
-
-def holding_transform(
-    kind: str,
-    library: ComponentLibrary,
-    yaw_index: int,
-    shift: tuple[float, float] | np.ndarray = (0.0, 0.0),
-    tilt: tuple[float, float] | np.ndarray = (0.0, 0.0),
-) -> np.ndarray:
-    """The part in the TCP frame when grasped with quarter turn ``yaw_index`` (4x4).
-
-    ``shift`` is the grasp point's offset from the gripped face's centre (component
-    frame x, y, m) and ``tilt`` the tool's tilt (in-plane rotation vector, rad); see
-    `t2a.robot.gripper.grasp_offset`.
-    """
-    return np.linalg.inv(grasp_offset(kind, library, yaw_index, shift, tilt))
-
-
-def inside_corners(
-    components: tuple[Component, ...], lib: ComponentLibrary, margin: float
-) -> dict[int, tuple[int, ...]]:
-    """Panel -> earlier panels its target box overlaps by at most one thickness.
-
-    Two panels on the faces of an inside corner (a seat panel and the backrest
-    panel above it) overlap by one panel thickness in the finished object as the
-    plan gives it (`t2a.assembly.corridor`); the held panel is excused from
-    colliding with those, nothing else is (`CollisionScene.excuse`; the PyBullet
-    executor turns their contact off the same way).
-
-    Args:
-        components: the plan's components in build order (build frame).
-        lib: component sizes.
-        margin: the box shrink per side (m) the checks use.
-
-    Returns:
-        ``{later panel index: (earlier panel indices, ...)}``.
-    """
-    idx = [k for k, c in enumerate(components) if c.kind == "panel"]
-    if len(idx) < 2:
-        return {}
-    lo, hi = [], []
-    for k in idx:
-        c = components[k]
-        rot = pose_to_matrix(c.pose)[:3, :3]
-        half = 0.5 * np.abs(rot) @ held_size("panel", lib)
-        lo.append(c.pose[:3] - half)
-        hi.append(c.pose[:3] + half)
-    lo_a, hi_a = np.array(lo), np.array(hi)
-    depth = np.minimum(hi_a[:, None], hi_a[None]) - np.maximum(lo_a[:, None], lo_a[None])
-    lap = depth.min(axis=2)  # (n, n): overlap along the thinnest axis, m
-    corner = (lap > 2 * margin) & (lap <= lib.panel_thickness + 1e-9)
-    out: dict[int, tuple[int, ...]] = {}
-    for a, b in zip(*np.nonzero(np.triu(corner, 1))):
-        later, earlier = max(idx[a], idx[b]), min(idx[a], idx[b])
-        out[later] = (*out.get(later, ()), earlier)
-    return out

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from t2a.models import ComponentLibrary, Gripper
-from t2a.robot.kinematics import pose_to_matrix
+from t2a.robot.frames import held_size, pose_to_matrix
 
 __all__ = [
     "MAX_GRASP_SHIFT",
@@ -46,6 +46,8 @@ __all__ = [
     "grasp_shifts",
     "gripper_shape",
     "held_size",
+    "holding_transform",
+    "pick_grasp",
     "pick_shift",
     "turn_in_plane",
     "yaw_indices",
@@ -104,14 +106,6 @@ def gripper_shape(gripper: Gripper) -> GripperShape:
     return dataclasses.replace(shape, body=(float(gripper.body[0]), float(gripper.body[1])))
 
 
-def held_size(kind: str, library: ComponentLibrary) -> np.ndarray:
-    """Box size (x, y, z) in the component frame (m)."""
-    if kind == "structural":
-        return np.full(3, library.cube_edge)
-    w, h = library.panel_size
-    return np.array([w, h, library.panel_thickness])
-
-
 def yaw_indices(kind: str, library: ComponentLibrary) -> tuple[int, ...]:
     """The quarter turns about the TCP z axis under which the component looks the same."""
     if kind == "panel" and library.panel_size[0] != library.panel_size[1]:
@@ -151,6 +145,22 @@ def grasp_offset(
     return at @ flip @ yaw
 
 
+def holding_transform(
+    kind: str,
+    library: ComponentLibrary,
+    yaw_index: int,
+    shift: tuple[float, float] | np.ndarray = (0.0, 0.0),
+    tilt: tuple[float, float] | np.ndarray = (0.0, 0.0),
+) -> np.ndarray:
+    """The part in the TCP frame when grasped with quarter turn ``yaw_index`` (4x4).
+
+    ``shift`` is the grasp point's offset from the gripped face's centre (component
+    frame x, y, m) and ``tilt`` the tool's tilt (in-plane rotation vector, rad); see
+    `grasp_offset`, whose inverse this is.
+    """
+    return np.linalg.inv(grasp_offset(kind, library, yaw_index, shift, tilt))
+
+
 def turn_in_plane(vector: tuple[float, float] | np.ndarray, quarters: int) -> np.ndarray:
     """An in-plane (x, y) vector turned by ``quarters`` quarter turns about z."""
     a = quarters * math.pi / 2
@@ -170,6 +180,29 @@ def pick_shift(
     frame is ``shift_place`` turned by that many quarters.
     """
     return turn_in_plane(shift_place, yaw_place - yaw_pick)
+
+
+def pick_grasp(
+    kind: str,
+    library: ComponentLibrary,
+    yaw_pick: int,
+    yaw_place: int,
+    shift: tuple[float, float] | np.ndarray,
+    tilt: tuple[float, float] | np.ndarray,
+) -> np.ndarray:
+    """The TCP in the component frame (4x4) at the pick, for a grasp given at the place.
+
+    ``shift`` (m) and ``tilt`` (rad) are the grasp's at the place, turned
+    ``yaw_place`` quarters; at the pick, turned ``yaw_pick``, both turn with the
+    part (`pick_shift`), so the gripper holds the same point the same way.
+    """
+    return grasp_offset(
+        kind,
+        library,
+        yaw_pick,
+        pick_shift(shift, yaw_pick, yaw_place),
+        pick_shift(tilt, yaw_pick, yaw_place),
+    )
 
 
 def grasp_shifts(

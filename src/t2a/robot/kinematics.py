@@ -19,27 +19,13 @@ import numpy as np
 import pinocchio as pin
 
 from t2a.errors import FeasibilityError
+from t2a.robot.frames import matrix_to_pose, pose_to_matrix
 from t2a.robot.params import URParams, ur_params
 from t2a.robot.urdf import JOINT_NAMES, ur_urdf
 
 __all__ = ["UR20", "URArm", "analytic_ik", "matrix_to_pose", "pose_to_matrix"]
 
 _TWO_PI = 2.0 * math.pi
-
-
-def pose_to_matrix(pose: Sequence[float] | np.ndarray) -> np.ndarray:
-    """``(x, y, z, rx, ry, rz)`` (metres, rotation vector) to a 4x4 matrix."""
-    p = np.asarray(pose, dtype=float).reshape(6)
-    out = np.eye(4)
-    out[:3, :3] = pin.exp3(p[3:])
-    out[:3, 3] = p[:3]
-    return out
-
-
-def matrix_to_pose(matrix: np.ndarray) -> np.ndarray:
-    """A 4x4 matrix to ``(x, y, z, rx, ry, rz)`` (metres, rotation vector, |r| <= π)."""
-    m = np.asarray(matrix, dtype=float)
-    return np.concatenate([m[:3, 3], pin.log3(m[:3, :3])])
 
 
 #: Where IK starts without a seed: elbow up, tool pointing down.
@@ -189,7 +175,7 @@ class URArm:
         # without one, the closed-form branches are the better start
         q = self._solve(goal, first, tol, max_iter) if seed is not None or not restarts else None
         if q is not None:
-            q = self._into_limits(q, first)
+            q = self.into_limits(q, first)
             if q is not None:
                 return q
         if not restarts:
@@ -197,7 +183,7 @@ class URArm:
         best: np.ndarray | None = None
         best_d = math.inf
         for q in self._branches(goal, target.homogeneous, tol, max_iter):
-            q = self._into_limits(q, first)
+            q = self.into_limits(q, first)
             if q is None:
                 continue
             d = float(np.abs(q - first).max())
@@ -240,8 +226,12 @@ class URArm:
             q = q + v
         return None
 
-    def _into_limits(self, q: np.ndarray, ref: np.ndarray) -> np.ndarray | None:
-        """Shift each joint by multiples of 2π to lie within limits, nearest to ``ref``."""
+    def into_limits(self, q: np.ndarray, ref: np.ndarray) -> np.ndarray | None:
+        """``q`` (rad) with each joint shifted by whole turns into its limits, nearest ``ref``.
+
+        Returns ``None`` when some joint has no such turn (the limits span less than
+        a turn there and ``q`` falls outside them).
+        """
         k_lo = np.ceil((self.lower - q) / _TWO_PI - 1e-12)
         k_hi = np.floor((self.upper - q) / _TWO_PI + 1e-12)
         if np.any(k_lo > k_hi):
@@ -260,7 +250,7 @@ class URArm:
         goal = self.world_base * pin.SE3(pose)
         found: list[np.ndarray] = []
         for raw in self._branches(goal, pose, tol, 20):
-            q = self._into_limits(raw, np.zeros(6))
+            q = self.into_limits(raw, np.zeros(6))
             if q is None:
                 continue
             if all(np.abs((q - f + math.pi) % _TWO_PI - math.pi).max() > 1e-6 for f in found):

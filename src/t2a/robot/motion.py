@@ -12,20 +12,23 @@ Two kinds of segment, matching what the controller runs:
   interpolated.
 
 The community Ruckig has no intermediate waypoints, hence one trajectory per
-segment, each from rest to rest. Times in seconds, angles in radians.
+segment, each from rest to rest. Times in seconds, angles in radians. Ruckig
+loads when the first trajectory is computed: `MotionLimits` is plain data.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 from pydantic import Field
-from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
 
 from t2a.errors import FeasibilityError
 from t2a.models._base import Array, T2AModel
 from t2a.robot.params import URParams
+
+if TYPE_CHECKING:
+    from ruckig import Trajectory
 
 __all__ = [
     "MotionLimits",
@@ -75,6 +78,9 @@ def motion_limits(
 
 
 def _calculate(dofs: int, start: Any, target: Any, vel: Any, acc: Any, jerk: Any) -> Trajectory:
+    """One rest-to-rest Ruckig trajectory (Ruckig is imported here, on first use)."""
+    from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
+
     otg = Ruckig(dofs)
     inp = InputParameter(dofs)
     inp.current_position = list(map(float, start))

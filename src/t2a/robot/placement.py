@@ -19,9 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from t2a.models import AssemblyPlan, Cell, Component
-from t2a.robot.collision import table_turn
-from t2a.robot.gripper import grasp_offset, held_size, yaw_indices
-from t2a.robot.kinematics import URArm, matrix_to_pose, pose_to_matrix
+from t2a.robot.frames import held_size, matrix_to_pose, pose_to_matrix, table_turn
+from t2a.robot.gripper import grasp_offset, yaw_indices
+from t2a.robot.kinematics import URArm
 
 __all__ = ["Placement", "apply_placement", "search_placement"]
 

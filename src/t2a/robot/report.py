@@ -29,6 +29,7 @@ from pydantic import Field
 from t2a.errors import FeasibilityError
 from t2a.models import ComponentLibrary, Turntable
 from t2a.models._base import Array, T2AModel
+from t2a.robot.gripper import grasp_offset, pick_grasp
 from t2a.robot.motion import MotionLimits, sample_line, sample_transit
 
 if TYPE_CHECKING:
@@ -148,19 +149,10 @@ class ComponentCheck(T2AModel):
         Its inverse is the held part in the TCP frame. At the pick the shift and
         tilt are turned with the part's symmetry (`t2a.robot.gripper.pick_shift`).
         """
-        from t2a.robot.gripper import grasp_offset, turn_in_plane
-
         k_pick, k_place = self.grasp_yaw
         if at == "place":
             return grasp_offset(self.kind, library, k_place, self.grasp_shift, self.grasp_tilt)
-        turn = k_place - k_pick
-        return grasp_offset(
-            self.kind,
-            library,
-            k_pick,
-            turn_in_plane(self.grasp_shift, turn),
-            turn_in_plane(self.grasp_tilt, turn),
-        )
+        return pick_grasp(self.kind, library, k_pick, k_place, self.grasp_shift, self.grasp_tilt)
 
     @property
     def ok(self) -> bool:

@@ -1,6 +1,6 @@
 """The offline text-to-mesh default: everyday objects built from named parts.
 
-`build_mesh` turns a prompt (or a `Request` read from one) into a real-size
+`build_mesh` turns a prompt (or an `ObjectRequest` read from one) into a real-size
 `t2a.Mesh` in metres, z up, standing on z = 0, with a part name on every face
 (seat, backrest, leg, tabletop, shade, shelf, wall, ...). The seed varies
 proportions within plausible ranges; the same prompt and seed give the same
@@ -20,7 +20,7 @@ from t2a.errors import PromptError, T2AWarning
 from t2a.generators.parametric import lighting, seating, storage, tables, vessels
 from t2a.generators.parametric.parts import PartsBuilder
 from t2a.generators.parametric.sizing import Dims
-from t2a.generators.prompt import CATEGORIES, Request, read_request
+from t2a.generators.prompt import CATEGORIES, ObjectRequest, read_request
 from t2a.models import Mesh
 
 __all__ = [
@@ -32,7 +32,7 @@ __all__ = [
     "ignored_features",
 ]
 
-Builder = Callable[[Request, np.random.Generator, PartsBuilder], Dims]
+Builder = Callable[[ObjectRequest, np.random.Generator, PartsBuilder], Dims]
 
 #: Category -> function that adds the object's parts to a builder.
 BUILDERS: dict[str, Builder] = {
@@ -54,7 +54,7 @@ assert set(BUILDERS) == set(CATEGORIES)
 
 _LEGGED = ("chair", "stool", "bench", "table", "coffee table", "desk")
 
-#: Category -> the `Request.features` its builder follows either way (with or without).
+#: Category -> the `ObjectRequest.features` its builder follows either way (with or without).
 OPTIONAL_PARTS: dict[str, frozenset[str]] = {
     "chair": frozenset({"armrests", "back", "stretchers", "bar height"}),
     "stool": frozenset({"back", "stretchers", "bar height"}),
@@ -78,7 +78,7 @@ BUILT_PARTS: dict[str, frozenset[str]] = {
 assert set(OPTIONAL_PARTS) == set(CATEGORIES)
 
 
-def ignored_features(request: Request) -> dict[str, str]:
+def ignored_features(request: ObjectRequest) -> dict[str, str]:
     """The features of ``request`` its category's builder does not honour.
 
     A feature is honoured when the builder follows it either way
@@ -99,7 +99,7 @@ def ignored_features(request: Request) -> dict[str, str]:
     }
 
 
-def _warn_ignored(request: Request) -> None:
+def _warn_ignored(request: ObjectRequest) -> None:
     ignored = ignored_features(request)
     if not ignored:
         return
@@ -115,11 +115,11 @@ def _warn_ignored(request: Request) -> None:
     )
 
 
-def build_mesh(prompt: str | Request, *, seed: int = 0, sections: int = 32) -> Mesh:
+def build_mesh(prompt: str | ObjectRequest, *, seed: int = 0, sections: int = 32) -> Mesh:
     """Build the mesh of an everyday object.
 
     Args:
-        prompt: the user's text, or a `Request` already read from it.
+        prompt: the user's text, or an `ObjectRequest` already read from it.
         seed: varies proportions within plausible ranges (non-negative integer).
         sections: segments around round parts (legs, discs, shades).
 
@@ -136,7 +136,7 @@ def build_mesh(prompt: str | Request, *, seed: int = 0, sections: int = 32) -> M
             cannot honour ("a desk with drawers", "a chair without legs"); see
             `ignored_features`.
     """
-    request = prompt if isinstance(prompt, Request) else read_request(prompt)
+    request = prompt if isinstance(prompt, ObjectRequest) else read_request(prompt)
     if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
         raise PromptError(f"seed must be a non-negative integer, got {seed!r}")
     if sections < 6:

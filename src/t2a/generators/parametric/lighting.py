@@ -10,12 +10,12 @@ import numpy as np
 from t2a.generators.parametric.layout import circle_points
 from t2a.generators.parametric.parts import PartsBuilder
 from t2a.generators.parametric.sizing import Dims, resolve, uniform
-from t2a.generators.prompt import Request
+from t2a.generators.prompt import ObjectRequest
 
 __all__ = ["lamp"]
 
 
-def _is_floor_lamp(request: Request) -> bool:
+def _is_floor_lamp(request: ObjectRequest) -> bool:
     if request.variant in ("floor", "table"):
         return request.variant == "floor"
     stated = request.sizes.get("height", request.sizes.get("size"))
@@ -24,7 +24,7 @@ def _is_floor_lamp(request: Request) -> bool:
     return request.has("tall")
 
 
-def lamp(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def lamp(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A lamp: a round base, a pole, and an open shade (round, or square if asked)."""
     floor = _is_floor_lamp(request)
     words = [w for w in request.adjectives if not (floor and w == "tall")]

@@ -11,7 +11,7 @@ import numpy as np
 from t2a.generators.parametric.layout import circle_points, rectangle_points
 from t2a.generators.parametric.parts import PartsBuilder
 from t2a.generators.parametric.sizing import Dims, resolve, uniform
-from t2a.generators.prompt import Request
+from t2a.generators.prompt import ObjectRequest
 
 __all__ = ["bench", "chair", "stool"]
 
@@ -86,7 +86,7 @@ def _h_stretchers(b: PartsBuilder, half_w: float, half_d: float, size: float, z:
     b.box("stretcher", (-half_w, -rail / 2, z - rail / 2), (half_w, rail / 2, z + rail / 2))
 
 
-def chair(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def chair(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A chair: seat on legs, with a backrest unless refused, armrests if asked."""
     arms = bool(request.feature("armrests", False))
     back = bool(request.feature("back", True))
@@ -140,7 +140,7 @@ def chair(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     return dims
 
 
-def stool(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def stool(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A stool: round (or square) seat on three or four splayed legs, rails between them."""
     variant = request.variant
     heights = {"bar": (0.70, 0.78), "step": (0.24, 0.32)}.get(variant or "", (0.44, 0.50))
@@ -190,7 +190,7 @@ def stool(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     return dims
 
 
-def bench(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def bench(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A bench: long seat on legs or slab ends, with a backrest and armrests if asked."""
     back = bool(request.feature("back", False))
     arms = bool(request.feature("armrests", False))

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from t2a.errors import PromptError
-from t2a.generators.prompt import Request
+from t2a.generators.prompt import ObjectRequest
 
 __all__ = ["LIMITS", "Dims", "resolve", "uniform"]
 
@@ -79,7 +79,7 @@ def uniform(rng: np.random.Generator, lo: float, hi: float) -> float:
 
 
 def resolve(
-    request: Request,
+    request: ObjectRequest,
     rng: np.random.Generator,
     width: Range,
     depth: Range,
@@ -146,7 +146,9 @@ def resolve(
     return Dims(dims["width"], dims["depth"], dims["height"], frozenset(stated))
 
 
-def _check_limits(request: Request, dims: dict[str, float], stated: set[str], round_: bool) -> None:
+def _check_limits(
+    request: ObjectRequest, dims: dict[str, float], stated: set[str], round_: bool
+) -> None:
     """Refuse stated sizes outside the category's `LIMITS`; bring unstated ones inside."""
     limits = LIMITS.get(request.category)
     if limits is None:

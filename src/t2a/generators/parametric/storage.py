@@ -10,7 +10,7 @@ import numpy as np
 from t2a.errors import PromptError
 from t2a.generators.parametric.parts import PartsBuilder
 from t2a.generators.parametric.sizing import Dims, resolve, uniform
-from t2a.generators.prompt import Request
+from t2a.generators.prompt import ObjectRequest
 
 __all__ = ["box", "shelf", "trash_can"]
 
@@ -18,7 +18,7 @@ ROUND_LID = 0.03  # m, thickness of a round lid (above the rim)
 SQUARE_LID = 0.025  # m, of a square lid board
 
 
-def shelf(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def shelf(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A shelf unit: two sides and N shelf boards (tiers), with a back panel if wanted.
 
     The lowest board sits on a plinth, the highest is the top; a height stated
@@ -135,7 +135,7 @@ def square_vessel(
         )
 
 
-def trash_can(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def trash_can(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A trash can: round (usually) or square, slightly tapered, open unless a lid is asked."""
     square = request.shape in ("square", "rectangular") or (
         request.shape is None and rng.random() < 0.2
@@ -158,7 +158,7 @@ def trash_can(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Di
     return dims
 
 
-def box(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def box(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """An open box or crate (slatted walls), square if asked, lidded if asked."""
     crate = request.variant == "crate"
     round_ = request.shape == "round"

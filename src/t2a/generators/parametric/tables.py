@@ -11,7 +11,7 @@ import numpy as np
 from t2a.generators.parametric.layout import circle_points, rectangle_points
 from t2a.generators.parametric.parts import PartsBuilder
 from t2a.generators.parametric.sizing import Dims, resolve, uniform
-from t2a.generators.prompt import Request
+from t2a.generators.prompt import ObjectRequest
 
 __all__ = ["coffee_table", "desk", "table"]
 
@@ -27,7 +27,7 @@ _TABLE_SIZES: dict[str, tuple[Range, Range, Range, Range]] = {
 }
 
 
-def _plan_shape(request: Request, rng: np.random.Generator, default_square: bool) -> str:
+def _plan_shape(request: ObjectRequest, rng: np.random.Generator, default_square: bool) -> str:
     if request.shape is not None:
         return request.shape
     if default_square:
@@ -35,7 +35,7 @@ def _plan_shape(request: Request, rng: np.random.Generator, default_square: bool
     return "rectangular"
 
 
-def _dims(request: Request, rng: np.random.Generator, variant: str, shape: str) -> Dims:
+def _dims(request: ObjectRequest, rng: np.random.Generator, variant: str, shape: str) -> Dims:
     rect_w, rect_d, height, side = _TABLE_SIZES[variant]
     if shape == "rectangular":
         return resolve(request, rng, rect_w, rect_d, height)
@@ -53,7 +53,7 @@ def _top(b: PartsBuilder, shape: str, w: float, d: float, top: float, t: float) 
 def _legs_and_apron(
     b: PartsBuilder,
     rng: np.random.Generator,
-    request: Request,
+    request: ObjectRequest,
     shape: str,
     w: float,
     d: float,
@@ -117,7 +117,7 @@ def _pedestal(
         b.cylinder("shelf", min(half, max(base_r, half * 0.7)), z, z + 0.02)
 
 
-def _table(request: Request, rng: np.random.Generator, b: PartsBuilder, variant: str) -> Dims:
+def _table(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder, variant: str) -> Dims:
     default_square = variant in ("side", "coffee", "bar") and request.variant != "console"
     shape = _plan_shape(request, rng, default_square)
     dims = _dims(request, rng, variant, shape)
@@ -144,17 +144,17 @@ def _table(request: Request, rng: np.random.Generator, b: PartsBuilder, variant:
     return dims
 
 
-def table(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def table(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A table: dining (default), side, console or bar height; rectangular, square or round."""
     return _table(request, rng, b, request.variant or "dining")
 
 
-def coffee_table(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def coffee_table(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A low coffee table, round or square (rectangular if asked), perhaps with a lower shelf."""
     return _table(request, rng, b, "coffee")
 
 
-def desk(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def desk(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A desk: a top on legs with an apron, or on panel ends with a modesty panel at the back."""
     dims = resolve(request, rng, (1.2, 1.5), (0.6, 0.75), (0.73, 0.76))
     w, d, h = dims.width, dims.depth, dims.height

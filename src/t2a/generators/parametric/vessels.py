@@ -11,7 +11,7 @@ import numpy as np
 from t2a.generators.parametric.parts import PartsBuilder
 from t2a.generators.parametric.sizing import Dims, resolve, uniform
 from t2a.generators.parametric.storage import square_vessel
-from t2a.generators.prompt import Request
+from t2a.generators.prompt import ObjectRequest
 
 __all__ = ["bowl", "vase"]
 
@@ -32,7 +32,7 @@ def _finish(b: PartsBuilder, radii: np.ndarray, heights: np.ndarray, wall: float
     b.tube("rim", r_top + 0.006, r_top + 0.006, z_top, z_top + 0.015, wall + 0.012)
 
 
-def bowl(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def bowl(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A bowl with rounded sides on a flat bottom; "wide" is broader, "deep" taller."""
     dims = resolve(
         request, rng, (0.44, 0.54), (0.44, 0.54), (0.17, 0.22), round_=True,
@@ -51,7 +51,7 @@ def bowl(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     return dims
 
 
-def vase(request: Request, rng: np.random.Generator, b: PartsBuilder) -> Dims:
+def vase(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Dims:
     """A vase (belly, neck and lip) or, for a planter, a straight tapered pot (or a box)."""
     planter = request.variant == "planter"
     wall = uniform(rng, 0.008, 0.012)

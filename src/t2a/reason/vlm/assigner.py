@@ -11,10 +11,10 @@ A first assignment is two calls:
 
 Feedback (``context.request`` set, ``context.previous`` the assignment to
 revise) is one call, task 3: the paper's prompt with the request, plus the
-current labels (the documented extension in `t2a.reason.prompts`), and the
+current labels (the documented extension in `t2a.reason.vlm.prompts`), and the
 labeled views; the reply is the new full set of labels (empty is allowed).
 
-Every reply is read tolerantly (`t2a.reason.parse`) and checked against the
+Every reply is read tolerantly (`t2a.reason.vlm.parse`) and checked against the
 offered labels. A reply that cannot be read, names no part or label, or names
 a label that is not offered gets one corrective follow-up turn in the same
 conversation; if that fails too, a `t2a.ProviderError` (unreadable) or
@@ -42,14 +42,15 @@ from typing import Any, TypeVar
 
 from pydantic import ConfigDict, Field
 
+from t2a._text import clean_request
 from t2a.errors import AssignmentError, ProviderError, T2AError
 from t2a.models import Assignment, Exchange
 from t2a.plugins.backends import VLM, Assigner
-from t2a.providers.base import HostedVLM, image_sha256, redact
+from t2a.providers.base import image_sha256, redact
 from t2a.providers.log import LogEntry, VLMLog
-from t2a.reason import prompts
 from t2a.reason.context import AssignContext
-from t2a.reason.parse import Reading, read_labels, read_parts
+from t2a.reason.vlm import prompts
+from t2a.reason.vlm.parse import Reading, read_labels, read_parts
 
 __all__ = ["VLMAssigner", "VLMAssignerOptions"]
 
@@ -250,14 +251,10 @@ class VLMAssigner(Assigner):
         if opts.model is not None:
             provider_options["model"] = opts.model
         parsed = backend.parse_options(provider_options)  # bad options fail before any call
-        if isinstance(backend, HostedVLM):
-            model: str | None = backend.model_name(parsed)
-        else:
-            model = getattr(parsed, "model", None)
         return _Session(
             backend=backend,
             provider=opts.provider,
-            model=model,
+            model=backend.model_name(parsed),
             options=provider_options,
             corrections=opts.corrections,
             log=VLMLog(opts.log) if opts.log is not None else None,
@@ -316,17 +313,12 @@ class VLMAssigner(Assigner):
         self, context: AssignContext, session: _Session, offered: tuple[int, ...]
     ) -> Assignment:
         previous = context.previous
-        request = context.request or ""
         if previous is None:
             raise AssignmentError(
                 "feedback needs the assignment to revise (context.previous); "
                 "make a first assignment with t2a.assign, then give feedback on it"
             )
-        if not request.strip():
-            raise AssignmentError(
-                "the feedback request is empty; say what to change, e.g. "
-                "'panels only on the seat' or 'no panels on the backrest'"
-            )
+        request = clean_request(context.request or "")
         labeled = _labeled_views(context)
         labels = session.ask(
             prompts.feedback_prompt(context.prompt, request, previous.labels, context.component),

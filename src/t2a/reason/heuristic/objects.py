@@ -1,0 +1,443 @@
+"""The built-in table of object functions: what each everyday object's parts are for.
+
+This is what the offline heuristic knows instead of a model's world knowledge:
+for each everyday object, which of its parts need a panel (a flat surface)
+and why, which parts do not, and the words people use for the object and its
+parts. Each part names a *finder*: the geometric rule in `t2a.reason.heuristic.locate`
+that finds the part on labeled faces without reading any part name.
+`t2a.reason.heuristic.recognize` finds the object a prompt asks for.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = [
+    "GENERIC",
+    "OBJECTS",
+    "PART_WORDS",
+    "ObjectFunction",
+    "PartFunction",
+    "known_objects",
+]
+
+
+@dataclass(frozen=True)
+class PartFunction:
+    """One part of an object.
+
+    Attributes:
+        name: the part's name as reported in `t2a.Assignment.parts` ("seat").
+        finder: the geometric rule that finds it (a key of `t2a.reason.heuristic.locate.FINDERS`).
+        panel: True when the part needs a panel for the object to do its job.
+        why: one sentence: what the part does and why it needs (or not) a surface.
+        words: canonical part words (keys of `PART_WORDS`) a person may call it by.
+        stacked: True when the part is a stack of levels (a shelf's boards): then
+            "the top" or "the bottom one" said of the object means its top or bottom level.
+    """
+
+    name: str
+    finder: str
+    panel: bool
+    why: str
+    words: tuple[str, ...]
+    stacked: bool = False
+
+
+@dataclass(frozen=True)
+class ObjectFunction:
+    """What an object is for, part by part.
+
+    Attributes:
+        name: the object's name ("chair").
+        words: nouns and noun phrases that name it (lower case, singular).
+        purpose: one sentence on what the object is for.
+        parts: its parts, panel parts first.
+    """
+
+    name: str
+    words: tuple[str, ...]
+    purpose: str
+    parts: tuple[PartFunction, ...]
+
+    @property
+    def panel_parts(self) -> tuple[PartFunction, ...]:
+        """The parts that need a panel."""
+        return tuple(p for p in self.parts if p.panel)
+
+    def part(self, word: str) -> PartFunction | None:
+        """The part a canonical part word refers to on this object, or None."""
+        for p in self.parts:
+            if p.name == word:
+                return p
+        for p in self.parts:
+            if word in p.words:
+                return p
+        return None
+
+    @property
+    def part_names(self) -> tuple[str, ...]:
+        """Every part name, in table order."""
+        return tuple(p.name for p in self.parts)
+
+
+def _p(
+    name: str, finder: str, panel: bool, why: str, *words: str, stacked: bool = False
+) -> PartFunction:
+    return PartFunction(name, finder, panel, why, (name, *words), stacked)
+
+
+_LEGS = "legs carry the load to the floor; they are structure, and a panel on them serves no use"
+
+#: Canonical part word -> the words and phrases (lower case, singular) that mean it.
+PART_WORDS: dict[str, tuple[str, ...]] = {
+    "seat": ("seat", "seating", "seating surface", "sitting surface", "sitting area", "cushion"),
+    "backrest": (
+        "backrest",
+        "back rest",
+        "chair back",
+        "seat back",
+        "back support",
+        "backboard",
+        "lean",
+    ),
+    "back": ("back", "rear"),
+    "armrest": ("armrest", "arm rest", "arm", "armrest top", "elbow rest"),
+    "leg": ("leg", "feet", "stretcher", "support leg"),
+    "top": (
+        "top",
+        "tabletop",
+        "table top",
+        "desktop",
+        "desk top",
+        "worktop",
+        "work surface",
+        "top surface",
+        "countertop",
+        "surface",
+        "tablet",
+    ),
+    "apron": ("apron", "skirt", "apron rail", "table rail", "frieze", "rail under the top"),
+    "shade": ("shade", "lampshade", "lamp shade", "hood", "diffuser", "light shade"),
+    "pole": ("pole", "stem", "rod", "post", "shaft", "neck", "column", "upright"),
+    "base": ("base", "foot", "pedestal", "stand", "plinth", "footing"),
+    "shelf": (
+        "shelf",
+        "shelf board",
+        "board",
+        "tier",
+        "level",
+        "layer",
+        "shelving",
+        "compartment",
+        "deck",
+        "storey",
+        "story",
+    ),
+    "side": ("side", "side panel", "end panel", "upright side"),
+    "wall": ("wall", "outside", "exterior", "outer wall", "outer surface", "outer side", "body"),
+    "inner wall": (
+        "inner wall",
+        "inside wall",
+        "interior wall",
+        "inside",
+        "interior",
+        "inner side",
+        "inside face",
+        "inner face",
+        "inner surface",
+        "inside surface",
+    ),
+    "bottom": ("bottom", "floor", "inner bottom", "inside bottom", "base plate", "underneath"),
+    "rim": ("rim", "edge", "lip", "brim", "top edge"),
+    "lid": ("lid", "cap"),
+}
+
+_SEAT = _p("seat", "seat", True, "the seat carries the sitter and needs a closed flat surface")
+_BACKREST = _p(
+    "backrest",
+    "backrest",
+    True,
+    "the backrest supports the sitter's back; its front face needs a surface",
+    "back",
+)
+_ARMREST = _p(
+    "armrest", "armrest", False, "armrests are narrow rails; the frame alone supports an arm"
+)
+_LEGS_PART = _p("leg", "legs", False, _LEGS, "base")
+_TOP = _p("top", "top", True, "the top is the working surface that things are put on")
+_APRON = _p(
+    "apron",
+    "apron",
+    False,
+    "the apron is the rail under the top that stiffens the legs; nothing is put on it",
+)
+
+#: The objects the heuristic knows, each with its parts.
+OBJECTS: tuple[ObjectFunction, ...] = (
+    ObjectFunction(
+        "chair",
+        (
+            "chair",
+            "armchair",
+            "arm chair",
+            "desk chair",
+            "office chair",
+            "dining chair",
+            "side chair",
+            "kitchen chair",
+            "rocking chair",
+            "highchair",
+            "high chair",
+            "seat",
+            "throne",
+        ),
+        "a seat for one person with a back to lean on",
+        (_SEAT, _BACKREST, _ARMREST, _LEGS_PART),
+    ),
+    ObjectFunction(
+        "stool",
+        ("stool", "barstool", "bar stool", "footstool", "step stool", "tabouret", "ottoman"),
+        "a seat without a back",
+        (_SEAT, _LEGS_PART),
+    ),
+    ObjectFunction(
+        "bench",
+        ("bench", "pew", "park bench", "garden bench"),
+        "a long seat for several people, sometimes with a back",
+        (_SEAT, _BACKREST, _ARMREST, _LEGS_PART),
+    ),
+    ObjectFunction(
+        "sofa",
+        ("sofa", "couch", "settee", "loveseat", "love seat", "divan", "chesterfield"),
+        "an upholstered seat for several people with a back and arms",
+        (_SEAT, _BACKREST, _ARMREST, _LEGS_PART),
+    ),
+    ObjectFunction(
+        "coffee table",
+        ("coffee table", "cocktail table", "tea table", "low table"),
+        "a low table in front of a sofa",
+        (_TOP, _p("leg", "legs", False, _LEGS, "base", "pole"), _APRON),
+    ),
+    ObjectFunction(
+        "desk",
+        ("desk", "writing desk", "workstation", "work table", "workbench", "secretary"),
+        "a table to work at",
+        (_TOP, _p("leg", "legs", False, _LEGS, "base", "side"), _APRON),
+    ),
+    ObjectFunction(
+        "table",
+        (
+            "table",
+            "side table",
+            "end table",
+            "dining table",
+            "kitchen table",
+            "nightstand",
+            "night stand",
+            "bedside table",
+            "console",
+            "console table",
+        ),
+        "a raised flat surface to put things on",
+        (_TOP, _p("leg", "legs", False, _LEGS, "base", "pole"), _APRON),
+    ),
+    ObjectFunction(
+        "lamp",
+        (
+            "lamp",
+            "floor lamp",
+            "table lamp",
+            "desk lamp",
+            "standing lamp",
+            "reading lamp",
+            "bedside lamp",
+            "light",
+            "lantern",
+            "lampshade",
+            "lamp shade",
+        ),
+        "a light source whose shade diffuses and directs the light",
+        (
+            _p("shade", "shade", True, "the shade diffuses the light; it must be closed", "top"),
+            _p("pole", "pole", False, "the pole only holds the shade up", "leg"),
+            _p("base", "lamp_base", False, "the base keeps the lamp upright", "bottom", "leg"),
+        ),
+    ),
+    ObjectFunction(
+        "shelf",
+        (
+            "shelf",
+            "bookshelf",
+            "book shelf",
+            "bookcase",
+            "book case",
+            "shelving unit",
+            "shelving",
+            "etagere",
+            "rack",
+            "cabinet",
+            "cupboard",
+            "display case",
+            "storage unit",
+            "cubby",
+        ),
+        "stacked boards that hold things at several heights",
+        (
+            _p(
+                "shelf",
+                "boards",
+                True,
+                "every tier's board holds things, so each needs a closed surface",
+                "top",
+                "bottom",
+                stacked=True,
+            ),
+            _p("side", "sides", False, "the sides only hold the boards up", "wall", "leg"),
+            _p(
+                "back",
+                "back_panel",
+                False,
+                "the back closes the tiers off behind; things stand on the boards, not on it",
+            ),
+        ),
+    ),
+    ObjectFunction(
+        "trash can",
+        (
+            "trash can",
+            "trashcan",
+            "trash bin",
+            "garbage can",
+            "garbage bin",
+            "waste bin",
+            "wastebin",
+            "waste basket",
+            "wastebasket",
+            "waste paper basket",
+            "wastepaper basket",
+            "rubbish bin",
+            "litter bin",
+            "dustbin",
+            "recycling bin",
+            "bin",
+            "trash",
+            "basket",
+            "hamper",
+        ),
+        "an open container that keeps waste in",
+        (
+            _p("wall", "outer_walls", True, "the walls keep the contents in", "side", "rim"),
+            _p("bottom", "inner_bottom", False, "the bottom holds the contents", "base"),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
+            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+        ),
+    ),
+    ObjectFunction(
+        "bowl",
+        ("bowl", "basin", "dish", "salad bowl", "fruit bowl", "serving bowl", "cup", "mug"),
+        "an open vessel that holds food or loose things",
+        (
+            _p("wall", "outer_walls", True, "the walls hold the contents in", "side"),
+            _p("bottom", "inner_bottom", True, "the bottom carries the contents", "base"),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
+            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+        ),
+    ),
+    ObjectFunction(
+        "vase",
+        ("vase", "urn", "jar", "amphora", "carafe"),
+        "a tall vessel for flowers in water",
+        (
+            _p("wall", "outer_walls", True, "the walls hold the water in", "side"),
+            _p("bottom", "inner_bottom", False, "the bottom closes the vessel", "base"),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
+            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+        ),
+    ),
+    ObjectFunction(
+        "planter",
+        (
+            "planter",
+            "flower pot",
+            "flowerpot",
+            "plant pot",
+            "pot",
+            "flower box",
+            "window box",
+            "raised bed",
+            "jardiniere",
+        ),
+        "an open vessel that holds soil for a plant",
+        (
+            _p("wall", "outer_walls", True, "the walls hold the soil in", "side"),
+            _p(
+                "bottom",
+                "inner_bottom",
+                True,
+                "the bottom carries the weight of the soil; it needs a closed surface",
+                "base",
+            ),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
+            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+        ),
+    ),
+    ObjectFunction(
+        "box",
+        ("box", "crate", "chest", "storage box", "toy box", "trunk", "container", "tray"),
+        "a closed or open container for storing things",
+        (
+            _p("wall", "outer_walls", True, "the walls keep the contents in", "side"),
+            _p("bottom", "inner_bottom", True, "the bottom carries the contents", "base"),
+            _p("lid", "lid", True, "a lid closes the box; it needs a closed surface", "top"),
+            _p(
+                "inner wall",
+                "inner_walls",
+                False,
+                "the inner walls face the contents; the outer walls already close the vessel",
+            ),
+            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+        ),
+    ),
+)
+
+#: What the heuristic assumes about an object it does not know: its broad top
+#: surfaces are what it is used by.
+GENERIC = ObjectFunction(
+    "object",
+    (),
+    "an object the table does not know: its broad top surfaces are assumed to be used",
+    (
+        _p("top", "top", True, "broad upward surfaces are the likeliest working surfaces"),
+        _p("wall", "outer_walls", False, "the outer walls", "side"),
+        _p("bottom", "inner_bottom", False, "a floor inside walls", "base"),
+        _p("shelf", "boards", False, "broad upward surfaces at several heights"),
+        _p("leg", "legs", False, "thin supports under a surface"),
+        _p("rim", "rim", False, "narrow top edges"),
+    ),
+)
+
+
+def known_objects() -> list[str]:
+    """Names of every object the table knows."""
+    return [obj.name for obj in OBJECTS]

@@ -1,0 +1,97 @@
+"""Step and component results of the checks: what passed, what failed and why.
+
+A check that fails raises `StepFailure`, which carries the step, the reason,
+the TCP pose it was at (robot Base frame, 4x4) and whether the pose was
+reachable; the functions here turn passes and failures into the
+`t2a.robot.report` values (`StepCheck`, `ComponentCheck`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from t2a.models import Component
+from t2a.robot.frames import matrix_to_pose
+from t2a.robot.report import STEPS, ComponentCheck, Step, StepCheck
+
+__all__ = ["StepFailure", "at_every_stop", "failed", "failed_from", "passed"]
+
+
+class StepFailure(Exception):
+    """A step of one component failed.
+
+    Attributes:
+        step: the step that failed.
+        reason: why, in words.
+        tcp: the TCP pose of the step (robot Base frame, 4x4).
+        reachable: whether that pose has a joint solution within the limits.
+    """
+
+    def __init__(self, step: Step, reason: str, tcp: np.ndarray, *, reachable: bool = True) -> None:
+        super().__init__(reason)
+        self.step, self.reason, self.reachable, self.tcp = step, reason, reachable, tcp
+
+
+def passed(step: Step, tcp: np.ndarray, q: np.ndarray) -> StepCheck:
+    """A step that passed with the TCP at ``tcp`` (Base frame, 4x4) and joints ``q`` (rad)."""
+    return StepCheck(step=step, tcp=matrix_to_pose(tcp), q=q, reachable=True, collision_free=True)
+
+
+def failed(
+    i: int,
+    comp: Component,
+    step: Step,
+    reason: str,
+    *,
+    reachable: bool = False,
+    tcp: np.ndarray | None = None,
+) -> ComponentCheck:
+    """Component ``i`` failing at ``step``: it with its reason, the later steps not checked."""
+    pose = matrix_to_pose(tcp) if tcp is not None else np.zeros(6)
+    out = []
+    for s in STEPS[STEPS.index(step) :]:
+        if s == step:
+            out.append(
+                StepCheck(
+                    step=s, tcp=pose, reachable=reachable, collision_free=False, reason=reason
+                )
+            )
+        else:
+            out.append(
+                StepCheck(
+                    step=s,
+                    tcp=pose,
+                    reachable=False,
+                    collision_free=False,
+                    reason="not checked: an earlier step failed",
+                )
+            )
+    return ComponentCheck(
+        index=i, kind=comp.kind, label=comp.label, pose=comp.pose, steps=tuple(out)
+    )
+
+
+def failed_from(i: int, comp: Component, fail: StepFailure) -> ComponentCheck:
+    """`failed` from a `StepFailure`."""
+    return failed(i, comp, fail.step, fail.reason, reachable=fail.reachable, tcp=fail.tcp)
+
+
+def at_every_stop(result: ComponentCheck, angles: list[float]) -> ComponentCheck:
+    """``result`` (at the first table angle tried, rad) saying the other stops fail too."""
+    if len(angles) < 2:
+        return result
+    others = ", ".join(f"{math.degrees(a):.0f}" for a in angles[1:])
+    steps = tuple(
+        s.model_copy(
+            update={
+                "reason": f"{s.reason} (turntable at "
+                f"{math.degrees(angles[0]):.0f} deg; the stops at {others} deg fail too)"
+            }
+        )
+        if s.reason and not s.reason.startswith("not checked")
+        else s
+        for s in result.steps
+    )
+    return result.model_copy(update={"steps": steps})
