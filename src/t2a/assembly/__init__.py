@@ -29,20 +29,20 @@ if TYPE_CHECKING:
     )
     from t2a.assembly.sequence import plan_assembly, replan_panels
     from t2a.assembly.stability import (
+        BuildStateCheck,
         ConnectionLoad,
         Overhang,
         StabilityReport,
-        StepCheck,
         check_stability,
     )
     from t2a.assembly.verify import Violation, verify_sequence
 
 __all__ = [
     "BillOfMaterials",
+    "BuildStateCheck",
     "ConnectionLoad",
     "Overhang",
     "StabilityReport",
-    "StepCheck",
     "Violation",
     "assembly_scene",
     "bill_of_materials",
@@ -64,10 +64,11 @@ __getattr__, __dir__ = lazy_exports(
     __name__,
     {
         "BillOfMaterials": "t2a.assembly.bom",
+        "BuildStateCheck": "t2a.assembly.stability",
         "ConnectionLoad": "t2a.assembly.stability",
         "Overhang": "t2a.assembly.stability",
         "StabilityReport": "t2a.assembly.stability",
-        "StepCheck": "t2a.assembly.stability",
+        "StepCheck": "t2a.assembly.stability",  # deprecated: BuildStateCheck
         "Violation": "t2a.assembly.verify",
         "assembly_scene": "t2a.assembly.export",
         "bill_of_materials": "t2a.assembly.bom",

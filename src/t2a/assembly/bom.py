@@ -7,7 +7,7 @@ from pydantic import Field
 
 from t2a.assembly.components import component_boxes
 from t2a.models import AssemblyPlan
-from t2a.models._base import T2AModel
+from t2a.models.base import T2AModel
 
 __all__ = ["BillOfMaterials", "bill_of_materials"]
 

@@ -195,7 +195,7 @@ _FILE_PROPERTIES: dict[str, Any] = {
 
 def _array_schemas(models: list[type[BaseModel]], notes: dict[str, Any]) -> dict[str, Any]:
     """``{model name: {field: JSON schema}}`` of the numpy array fields, as nested lists."""
-    from t2a.models._base import Array
+    from t2a.models.base import Array
 
     out: dict[str, dict[str, Any]] = {}
     for model in models:

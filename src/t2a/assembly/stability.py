@@ -30,25 +30,30 @@ they hold only by magnets, and are named whatever the margin.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import ConfigDict, Field
 from scipy import ndimage, sparse
 from scipy.optimize import linprog
 
 from t2a.assembly.components import panel_matrix
 from t2a.errors import PlanError
 from t2a.models import DIRECTIONS, NORMALS, AssemblyPlan
-from t2a.models._base import T2AModel
+from t2a.models.stability import (
+    BuildStateCheck,
+    ConnectionLoad,
+    Overhang,
+    StabilityReport,
+)
 
 __all__ = [
     "GRAVITY",
+    "BuildStateCheck",
     "ConnectionLoad",
     "Overhang",
     "StabilityReport",
-    "StepCheck",
     "check_stability",
 ]
 
@@ -62,65 +67,6 @@ _STEP = NORMALS.astype(np.int64)
 #: |Pa| <= N + F and |Pb| <= N + F.
 _NVAR = 6
 _TORSION_ARM = 0.383  # mean distance from the centre of a square, in sides
-
-
-class ConnectionLoad(T2AModel):
-    """How hard one magnet connection works in the solution found."""
-
-    first: int = Field(description="build step of the component the force comes from")
-    second: int = Field(description="build step of the component it holds")
-    voxels: tuple[tuple[int, int, int], tuple[int, int, int]]
-    kind: Literal["cube-cube", "cube-panel"]
-    mode: Literal["tension", "shear", "torsion"]
-    utilization: float = Field(description="fraction of the connection's capacity in use")
-
-
-class Overhang(T2AModel):
-    """Face-connected cubes with no column of cubes under them down to the plate."""
-
-    steps: tuple[int, ...]
-    voxels: tuple[tuple[int, int, int], ...]
-
-
-class StepCheck(T2AModel):
-    """The stability of the structure built up to and including ``step``."""
-
-    model_config = ConfigDict(
-        frozen=True, extra="forbid", validate_default=True, ser_json_inf_nan="strings"
-    )
-
-    step: int
-    layer: int
-    stable: bool
-    margin: float = Field(description="gravity factor withstood; inf needs no magnet; 0 tips")
-    exact: bool = Field(description="False: the margin is a lower bound (reduced program)")
-
-
-class StabilityReport(T2AModel):
-    """The static check of a plan: the finished structure and its build states."""
-
-    model_config = ConfigDict(
-        frozen=True, extra="forbid", validate_default=True, ser_json_inf_nan="strings"
-    )
-
-    stable: bool = Field(description="the finished structure stands (margin >= 1)")
-    margin: float = Field(
-        description="gravity factor the finished structure withstands (inf: no magnet "
-        "needed; 0: no equilibrium, it tips over)"
-    )
-    exact: bool = Field(
-        description="the margin is the optimum over every connection (False: a lower bound "
-        "from the reduced program, for plans over ``exact_limit`` components)"
-    )
-    weakest: ConnectionLoad | None = Field(
-        default=None, description="the connection that limits the margin, if any magnet works"
-    )
-    overhangs: tuple[Overhang, ...] = ()
-    checks: tuple[StepCheck, ...] = Field(default=(), description="build states checked")
-    first_unstable_step: int | None = Field(
-        default=None, description="first build step found unstable (the finished one included)"
-    )
-    message: str
 
 
 @dataclass
@@ -544,7 +490,7 @@ def check_stability(
         raise PlanError("the plan has no cube; make it with t2a.plan_assembly")
     prob = _build(plan, gravity)
     plate_layer = prob.plate_layer
-    checks: list[StepCheck] = []
+    checks: list[BuildStateCheck] = []
     first_bad: int | None = None
     last_good = -1
     final: _Solution | None = None
@@ -566,7 +512,9 @@ def check_stability(
 
     for step, layer in _checkpoints(plan, sequence):
         sol, ok, margin, exact = state(step, want_exact=step == n - 1)
-        checks.append(StepCheck(step=step, layer=layer, stable=ok, margin=margin, exact=exact))
+        checks.append(
+            BuildStateCheck(step=step, layer=layer, stable=ok, margin=margin, exact=exact)
+        )
         if step == n - 1:
             final, final_exact = sol, exact
         if not ok and first_bad is None:
@@ -575,7 +523,7 @@ def check_stability(
                 mid = (lo + hi) // 2
                 _, ok_mid, m_mid, x_mid = state(mid)
                 checks.append(
-                    StepCheck(
+                    BuildStateCheck(
                         step=mid, layer=int(layers[mid]), stable=ok_mid, margin=m_mid, exact=x_mid
                     )
                 )
@@ -653,3 +601,16 @@ def _message(
         c = plan.components[first_bad]
         parts.append(f"the build is first unstable at step {first_bad} (voxel {c.voxel})")
     return "; ".join(parts)
+
+
+def __getattr__(name: str) -> Any:
+    """``StepCheck``: the deprecated name of `BuildStateCheck`."""
+    if name == "StepCheck":
+        warnings.warn(
+            "t2a.assembly.stability.StepCheck is deprecated; use BuildStateCheck "
+            "(t2a.models.stability)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return BuildStateCheck
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

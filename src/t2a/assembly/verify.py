@@ -24,7 +24,7 @@ from pydantic import Field
 from t2a.assembly.components import UP, direction_index
 from t2a.assembly.corridor import CUBE, PANEL, World, corridor_blockers
 from t2a.models import DIRECTIONS, NORMALS, AssemblyPlan, Component
-from t2a.models._base import T2AModel
+from t2a.models.base import T2AModel
 
 __all__ = ["Violation", "verify_sequence"]
 
@@ -47,6 +47,20 @@ def _name(c: Component) -> str:
     return f"panel on {c.face} of voxel {c.voxel}{label}"
 
 
+class _Found:
+    """The violations found so far, as (step, code, message)."""
+
+    def __init__(self, comps: tuple[Component, ...]) -> None:
+        self.comps = comps
+        self.items: list[tuple[int, str, str]] = []
+
+    def add(self, mask_or_idx: np.ndarray, code: str, text: str | list[str]) -> None:
+        idx = np.flatnonzero(mask_or_idx) if mask_or_idx.dtype == bool else mask_or_idx
+        texts = text if isinstance(text, list) else [text] * len(idx)
+        for i, msg in zip(idx.tolist(), texts):
+            self.items.append((i, code, f"{_name(self.comps[i])}: {msg}"))
+
+
 def verify_sequence(plan: AssemblyPlan) -> list[Violation]:
     """Check a plan's build order; an empty list means it is sound.
 
@@ -67,49 +81,11 @@ def verify_sequence(plan: AssemblyPlan) -> list[Violation]:
     voxels = np.array([c.voxel for c in comps], dtype=np.int64)
     dirs = np.array([DIRECTIONS.index(c.face) if c.face else -1 for c in comps], dtype=np.int64)
     backs = np.array([direction_index(-c.approach) for c in comps], dtype=np.int64)
-    poses = plan.coordinates
-    found: list[tuple[int, str, str]] = []
-
-    def add(mask_or_idx: np.ndarray, code: str, text: str | list[str]) -> None:
-        idx = np.flatnonzero(mask_or_idx) if mask_or_idx.dtype == bool else mask_or_idx
-        texts = text if isinstance(text, list) else [text] * len(idx)
-        for i, msg in zip(idx.tolist(), texts):
-            found.append((i, code, f"{_name(comps[i])}: {msg}"))
-
-    cube_idx = np.flatnonzero(~is_panel)
-    panel_idx = np.flatnonzero(is_panel)
-
-    # duplicates: keep the first of each, flag the rest
-    keep = np.ones(n, bool)
-    for idx, key in (
-        (cube_idx, voxels[cube_idx]),
-        (panel_idx, np.column_stack([voxels[panel_idx], dirs[panel_idx]])),
-    ):
-        if len(idx):
-            _, first = np.unique(key, axis=0, return_index=True)
-            dup = np.ones(len(idx), bool)
-            dup[first] = False
-            keep[idx[dup]] = False
-            add(idx[dup], "duplicate", "placed a second time")
-    cube_idx = cube_idx[keep[cube_idx]]
-    panel_idx = panel_idx[keep[panel_idx]]
-
-    # poses agree with the voxels (one common grid origin)
-    if len(cube_idx):
-        origins = poses[cube_idx, :3] - e * voxels[cube_idx]
-        origin = np.median(origins, axis=0)
-        tol = 1e-6 * max(e, 1.0)
-        off = np.abs(origins - origin).max(axis=1) > tol
-        off |= np.abs(poses[cube_idx, 3:]).max(axis=1) > 1e-9
-        add(cube_idx[off], "pose", "pose is not at its voxel's centre without rotation")
-        want = origin + e * voxels[panel_idx] + NORMALS[dirs[panel_idx]] * (e + t) / 2
-        off = np.abs(poses[panel_idx, :3] - want).max(axis=1) > tol
-        add(panel_idx[off], "pose", "pose is not flush on its face, half a thickness out")
-        kp_all = voxels[cube_idx, 2] - np.round((poses[cube_idx, 2] - e / 2) / e).astype(np.int64)
-        plate_layer = int(np.median(kp_all))
-    else:
-        plate_layer = 0
-
+    found = _Found(comps)
+    cube_idx, panel_idx = _duplicates(
+        found, voxels, dirs, np.flatnonzero(~is_panel), np.flatnonzero(is_panel)
+    )
+    plate_layer = _poses(found, plan.coordinates, voxels, dirs, cube_idx, panel_idx, e, t)
     world = World(
         voxels[cube_idx],
         voxels[panel_idx],
@@ -119,41 +95,118 @@ def verify_sequence(plan: AssemblyPlan) -> list[Violation]:
         thickness=t,
         panel_width=max(lib.panel_size),
     )
-    cube_step = cube_idx  # world cube i was placed at step cube_idx[i]
-    panel_step = panel_idx
+    # world cube i was placed at step cube_idx[i], world panel j at panel_idx[j]
+    _support(found, world, voxels, cube_idx, plate_layer)
+    _panels(found, world, voxels, dirs, backs, cube_idx, panel_idx)
+    _corridors(found, world, voxels, backs, is_panel, cube_idx, panel_idx, h)
+    found.items.sort(key=lambda f: f[0])
+    return [
+        Violation.model_construct(step=i, code=code, component=comps[i], message=msg)
+        for i, code, msg in found.items
+    ]
 
-    # support of each cube
+
+def _duplicates(
+    found: _Found, voxels: np.ndarray, dirs: np.ndarray, cube_idx: np.ndarray, panel_idx: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Flag repeated cubes and panels; return the steps of the first of each."""
+    keep = np.ones(len(voxels), bool)
+    for idx, key in (
+        (cube_idx, voxels[cube_idx]),
+        (panel_idx, np.column_stack([voxels[panel_idx], dirs[panel_idx]])),
+    ):
+        if len(idx):
+            _, first = np.unique(key, axis=0, return_index=True)
+            dup = np.ones(len(idx), bool)
+            dup[first] = False
+            keep[idx[dup]] = False
+            found.add(idx[dup], "duplicate", "placed a second time")
+    return cube_idx[keep[cube_idx]], panel_idx[keep[panel_idx]]
+
+
+def _poses(
+    found: _Found,
+    poses: np.ndarray,
+    voxels: np.ndarray,
+    dirs: np.ndarray,
+    cube_idx: np.ndarray,
+    panel_idx: np.ndarray,
+    e: float,
+    t: float,
+) -> int:
+    """Flag poses off their voxels (one common grid origin); return the plate layer."""
+    if not len(cube_idx):
+        return 0
+    origins = poses[cube_idx, :3] - e * voxels[cube_idx]
+    origin = np.median(origins, axis=0)
+    tol = 1e-6 * max(e, 1.0)
+    off = np.abs(origins - origin).max(axis=1) > tol
+    off |= np.abs(poses[cube_idx, 3:]).max(axis=1) > 1e-9
+    found.add(cube_idx[off], "pose", "pose is not at its voxel's centre without rotation")
+    want = origin + e * voxels[panel_idx] + NORMALS[dirs[panel_idx]] * (e + t) / 2
+    off = np.abs(poses[panel_idx, :3] - want).max(axis=1) > tol
+    found.add(panel_idx[off], "pose", "pose is not flush on its face, half a thickness out")
+    kp_all = voxels[cube_idx, 2] - np.round((poses[cube_idx, 2] - e / 2) / e).astype(np.int64)
+    return int(np.median(kp_all))
+
+
+def _support(
+    found: _Found, world: World, voxels: np.ndarray, cube_idx: np.ndarray, plate_layer: int
+) -> None:
+    """Flag cubes resting neither on the plate nor on a cube placed before them."""
     cv = voxels[cube_idx]
     on_plate = cv[:, 2] == plate_layer
     touching = np.zeros(len(cube_idx), bool)
     for d in range(6):
         nb = world.cube_at(cv + _STEP[d])
-        earlier = (nb >= 0) & (cube_step[np.maximum(nb, 0)] < cube_idx)
+        earlier = (nb >= 0) & (cube_idx[np.maximum(nb, 0)] < cube_idx)
         touching |= earlier
-    add(
+    found.add(
         cube_idx[~(on_plate | touching)],
         "unsupported",
         "rests on nothing placed before it (neither the plate nor a cube face)",
     )
 
-    # each panel after its cube, on an exterior face, approaching against its normal
-    if len(panel_idx):
-        pv, pd = voxels[panel_idx], dirs[panel_idx]
-        own = world.cube_at(pv)
-        missing = (own < 0) | (cube_step[np.maximum(own, 0)] > panel_idx)
-        add(panel_idx[missing], "no-cube", "placed before the cube it covers, or without it")
-        hidden = world.cube_at(pv + _STEP[pd]) >= 0
-        add(panel_idx[hidden], "hidden-face", "covers a face that a cube covers")
-        want_back = pd  # up panels come down (+z back), others against the normal
-        bad = backs[panel_idx] != want_back
-        text = [
-            f"approach should be {'(0, 0, -1)' if d == UP else tuple(-NORMALS[d])}"
-            for d in pd[bad].tolist()
-        ]
-        add(panel_idx[bad], "approach", text)
 
-    # approach corridors
-    movers = np.concatenate([cube_idx, panel_idx])
+def _panels(
+    found: _Found,
+    world: World,
+    voxels: np.ndarray,
+    dirs: np.ndarray,
+    backs: np.ndarray,
+    cube_idx: np.ndarray,
+    panel_idx: np.ndarray,
+) -> None:
+    """Flag panels before their cube, on covered faces, or approaching off their normal."""
+    if not len(panel_idx):
+        return
+    pv, pd = voxels[panel_idx], dirs[panel_idx]
+    own = world.cube_at(pv)
+    missing = (own < 0) | (cube_idx[np.maximum(own, 0)] > panel_idx)
+    found.add(panel_idx[missing], "no-cube", "placed before the cube it covers, or without it")
+    hidden = world.cube_at(pv + _STEP[pd]) >= 0
+    found.add(panel_idx[hidden], "hidden-face", "covers a face that a cube covers")
+    want_back = pd  # up panels come down (+z back), others against the normal
+    bad = backs[panel_idx] != want_back
+    text = [
+        f"approach should be {'(0, 0, -1)' if d == UP else tuple(-NORMALS[d])}"
+        for d in pd[bad].tolist()
+    ]
+    found.add(panel_idx[bad], "approach", text)
+
+
+def _corridors(
+    found: _Found,
+    world: World,
+    voxels: np.ndarray,
+    backs: np.ndarray,
+    is_panel: np.ndarray,
+    cube_step: np.ndarray,
+    panel_step: np.ndarray,
+    h: float,
+) -> None:
+    """Flag components whose approach corridor holds something placed earlier."""
+    movers = np.concatenate([cube_step, panel_step])
     starts = voxels[movers]
     hits = corridor_blockers(world, starts, backs[movers], is_panel[movers], h)
     step_of = np.where(
@@ -178,14 +231,8 @@ def verify_sequence(plan: AssemblyPlan) -> list[Violation]:
         texts = []
         for kind, step in zip(k[sel].tolist(), s[sel].tolist()):
             if kind in (CUBE, PANEL):
-                what = f"the {_name(comps[step])} placed at step {step}"
+                what = f"the {_name(found.comps[step])} placed at step {step}"
             else:
                 what = "the build plate"
             texts.append(f"approach within the safe height is blocked by {what}")
-        add(movers[m[sel]], "blocked", texts)
-
-    found.sort(key=lambda f: f[0])
-    return [
-        Violation.model_construct(step=i, code=code, component=comps[i], message=msg)
-        for i, code, msg in found
-    ]
+        found.add(movers[m[sel]], "blocked", texts)

@@ -81,6 +81,38 @@ def label_faces(
     Raises:
         DiscretizationError: the grid has no cube, or an option is out of range.
     """
+    distance, fraction = _options(grid, approach_distance, blocked_fraction)
+    occ = np.asarray(grid.occupancy)
+    if not occ.any():
+        raise DiscretizationError("the grid has no cube: there are no faces to label")
+
+    pitch = grid.pitch
+    origin = np.asarray(grid.origin)
+    steps = approach_steps(pitch, distance)
+    voids = np.pad(enclosed_voids(occ), 1)
+    part_names = grid.part_names
+    voxel_part = grid.voxel_part if grid.voxel_part is not None and part_names else None
+    batches = []
+    for d in range(len(DIRECTIONS)):
+        batch = _direction_regions(occ, d, grid, voids, steps, fraction, voxel_part, part_names)
+        if batch is not None:
+            batches.append(batch)
+    return LabeledFaces(
+        regions=_ordered_regions(batches, pitch),
+        pitch=pitch,
+        origin=origin,
+        grid_shape=grid.shape,
+        options={
+            "approach_distance": distance,
+            "approach_steps": steps,
+            "blocked_fraction": fraction,
+            "label_order": _ORDER_TEXT,
+        },
+    )
+
+
+def _options(grid: Any, approach_distance: Any, blocked_fraction: Any) -> tuple[float, float]:
+    """The checked grid type and options: ``(approach_distance, blocked_fraction)``."""
     if not isinstance(grid, VoxelGrid):
         raise DiscretizationError(
             f"label_faces needs a t2a.VoxelGrid (from t2a.voxelize), got {type(grid).__name__}"
@@ -93,61 +125,66 @@ def label_faces(
     fraction = _number(blocked_fraction)
     if not (0 <= fraction < 1):
         raise DiscretizationError(f"blocked_fraction must be in [0, 1), got {blocked_fraction!r}")
-    occ = np.asarray(grid.occupancy)
-    if not occ.any():
-        raise DiscretizationError("the grid has no cube: there are no faces to label")
+    return distance, fraction
 
+
+def _direction_regions(
+    occ: np.ndarray,
+    d: int,
+    grid: VoxelGrid,
+    voids: np.ndarray,
+    steps: int,
+    fraction: float,
+    voxel_part: np.ndarray | None,
+    part_names: tuple[str, ...],
+) -> dict[str, Any] | None:
+    """The regions of exterior faces pointing along direction ``d``, as arrays; None if none."""
     pitch = grid.pitch
     origin = np.asarray(grid.origin)
-    steps = approach_steps(pitch, distance)
-    voids = np.pad(enclosed_voids(occ), 1)
-    part_names = grid.part_names
-    voxel_part = grid.voxel_part if grid.voxel_part is not None and part_names else None
+    rank = {dd: LABEL_ORDER.index(dd) for dd in DIRECTIONS}
+    direction = DIRECTIONS[d]
+    axis, sign = d // 2, int(NORMALS[d, d // 2])
+    ext = exterior_faces(occ, d)
+    labels, count = ndimage.label(ext, structure=_plane_structure(axis))
+    if count == 0:
+        return None
+    coords = np.nonzero(labels)
+    ids = labels[coords] - 1
+    order = np.argsort(ids, kind="stable")
+    sizes = np.bincount(ids, minlength=count)
+    faces = np.stack(coords, axis=1)[order].astype(np.int32)
+    faces.setflags(write=False)
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    means = (
+        np.stack([np.bincount(ids, weights=c, minlength=count) for c in coords], axis=1)
+        / sizes[:, None]
+    )
+    front = tuple(c + 1 + int(NORMALS[d, a]) for a, c in enumerate(coords))
+    enclosed = np.bincount(ids, weights=voids[front], minlength=count) > 0
+    if axis < 2:
+        blocked = approach_blocked(occ, d, steps, coords)
+        share = np.bincount(ids, weights=blocked, minlength=count) / sizes
+    else:
+        share = np.zeros(count)
+    reason = np.where(
+        enclosed,
+        1,
+        np.where(direction == "-z", 2, np.where(share > fraction, 3, 0)),
+    )
+    return {
+        "direction": np.full(count, d),
+        "rank": np.full(count, rank[direction]),
+        "faces": [faces[a : a + n] for a, n in zip(starts.tolist(), sizes.tolist())],
+        "sizes": sizes,
+        "plane": origin[axis] + pitch * (faces[starts, axis] + 0.5 * sign),
+        "centroid": origin + pitch * (means + 0.5 * NORMALS[d]),
+        "parts": _region_parts(ids, coords, voxel_part, part_names, count),
+        "reason": reason,
+    }
 
-    rank = {d: LABEL_ORDER.index(d) for d in DIRECTIONS}
-    batches: list[dict[str, Any]] = []
-    for d, direction in enumerate(DIRECTIONS):
-        axis, sign = d // 2, int(NORMALS[d, d // 2])
-        ext = exterior_faces(occ, d)
-        labels, count = ndimage.label(ext, structure=_plane_structure(axis))
-        if count == 0:
-            continue
-        coords = np.nonzero(labels)
-        ids = labels[coords] - 1
-        order = np.argsort(ids, kind="stable")
-        sizes = np.bincount(ids, minlength=count)
-        faces = np.stack(coords, axis=1)[order].astype(np.int32)
-        faces.setflags(write=False)
-        starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
-        means = (
-            np.stack([np.bincount(ids, weights=c, minlength=count) for c in coords], axis=1)
-            / sizes[:, None]
-        )
-        front = tuple(c + 1 + int(NORMALS[d, a]) for a, c in enumerate(coords))
-        enclosed = np.bincount(ids, weights=voids[front], minlength=count) > 0
-        if axis < 2:
-            blocked = approach_blocked(occ, d, steps, coords)
-            share = np.bincount(ids, weights=blocked, minlength=count) / sizes
-        else:
-            share = np.zeros(count)
-        reason = np.where(
-            enclosed,
-            1,
-            np.where(direction == "-z", 2, np.where(share > fraction, 3, 0)),
-        )
-        batches.append(
-            {
-                "direction": np.full(count, d),
-                "rank": np.full(count, rank[direction]),
-                "faces": [faces[a : a + n] for a, n in zip(starts.tolist(), sizes.tolist())],
-                "sizes": sizes,
-                "plane": origin[axis] + pitch * (faces[starts, axis] + 0.5 * sign),
-                "centroid": origin + pitch * (means + 0.5 * NORMALS[d]),
-                "parts": _region_parts(ids, coords, voxel_part, part_names, count),
-                "reason": reason,
-            }
-        )
 
+def _ordered_regions(batches: list[dict[str, Any]], pitch: float) -> tuple[FaceRegion, ...]:
+    """Every region in label order (module docstring), labels 1..N on the reachable ones."""
     direction_of = np.concatenate([b["direction"] for b in batches])
     reason_of = np.concatenate([b["reason"] for b in batches])
     sizes_of = np.concatenate([b["sizes"] for b in batches])
@@ -196,18 +233,7 @@ def label_faces(
             )
             for i, lab in zip(order_list, labels_in_order)
         )
-    return LabeledFaces(
-        regions=regions,
-        pitch=pitch,
-        origin=origin,
-        grid_shape=grid.shape,
-        options={
-            "approach_distance": distance,
-            "approach_steps": steps,
-            "blocked_fraction": fraction,
-            "label_order": _ORDER_TEXT,
-        },
-    )
+    return regions
 
 
 def _number(value: Any) -> float:

@@ -43,8 +43,8 @@ __getattr__, __dir__ = lazy_exports(
     __name__,
     {
         "URSCRIPT_FUNCTIONS": "t2a.executors.validate",
-        "ComponentResult": "t2a.executors.report",
-        "ExecutionReport": "t2a.executors.report",
+        "ComponentResult": "t2a.models.execution",
+        "ExecutionReport": "t2a.models.execution",
         "GripperCalls": "t2a.executors.urscript",
         "TurntableCalls": "t2a.executors.urscript",
         "check_motion": "t2a.executors.validate",

@@ -18,13 +18,13 @@ from pydantic import BaseModel, ConfigDict, Field
 from t2a._files import write_atomic
 from t2a.errors import ExecutionError
 from t2a.executors.pybullet_sim import SimOptions
-from t2a.executors.report import ExecutionReport
 from t2a.executors.urscript import GripperCalls, TurntableCalls, urscript_program
 from t2a.executors.validate import check_urscript
 from t2a.models import AssemblyPlan, Cell
+from t2a.models.execution import ExecutionReport
+from t2a.models.feasibility import FeasibilityReport
 from t2a.plugins.backends import Executor
 from t2a.plugins.hookspecs import hookimpl
-from t2a.robot.report import FeasibilityReport
 
 __all__ = [
     "PyBulletExecutor",

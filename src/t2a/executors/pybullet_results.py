@@ -17,10 +17,10 @@ from scipy.spatial import cKDTree
 from scipy.spatial.transform import Rotation
 
 from t2a.executors.pybullet_world import World
-from t2a.executors.report import ComponentResult, ExecutionReport
 from t2a.models import AssemblyPlan, ComponentLibrary
+from t2a.models.execution import ComponentResult, ExecutionReport
+from t2a.models.feasibility import FeasibilityReport
 from t2a.robot.frames import pose_to_matrix, table_turn
-from t2a.robot.report import FeasibilityReport
 
 __all__ = ["angle_error", "execution_report", "neighbours", "settle"]
 

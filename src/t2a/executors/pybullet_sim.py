@@ -39,9 +39,9 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from t2a.errors import ExecutionError
-from t2a.executors.report import ExecutionReport
 from t2a.executors.validate import check_motion
 from t2a.models import AssemblyPlan, Cell
+from t2a.models.execution import ExecutionReport
 from t2a.robot.corners import inside_corners
 from t2a.robot.frames import pose_to_matrix, table_turn
 from t2a.robot.report import FeasibilityReport, Timeline

@@ -26,7 +26,7 @@ from t2a.executors.urscript import (
 )
 from t2a.executors.validate import check_motion
 from t2a.models import AssemblyPlan, Cell
-from t2a.robot.report import FeasibilityReport
+from t2a.models.feasibility import FeasibilityReport
 
 __all__ = ["HOST_VARIABLE", "rtde_host", "run_rtde"]
 

@@ -35,9 +35,9 @@ from pydantic import BaseModel, ConfigDict, Field
 from t2a.errors import ExecutionError
 from t2a.executors.validate import check_motion
 from t2a.models import AssemblyPlan, Cell, Component, ComponentLibrary, Turntable
+from t2a.models.feasibility import ComponentCheck, FeasibilityReport, Segment
 from t2a.robot.frames import pose_to_matrix
 from t2a.robot.gripper import gripper_shape
-from t2a.robot.report import ComponentCheck, FeasibilityReport, Segment
 
 __all__ = [
     "GripperCalls",

@@ -48,8 +48,8 @@ from t2a.errors import ExecutionError, FeasibilityError
 
 if TYPE_CHECKING:
     from t2a.models import AssemblyPlan, Cell
+    from t2a.models.feasibility import FeasibilityReport, Segment
     from t2a.robot.params import URParams
-    from t2a.robot.report import FeasibilityReport, Segment
 
 __all__ = ["URSCRIPT_FUNCTIONS", "check_motion", "check_urscript", "validate_urscript"]
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pydantic import Field, field_validator
 
-from t2a.models._base import T2AModel
+from t2a.models.base import T2AModel
 
 __all__ = ["Assignment", "Exchange"]
 

@@ -18,7 +18,7 @@ import numpy as np
 from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from t2a.errors import T2AError
-from t2a.models._base import Array, T2AModel
+from t2a.models.base import Array, T2AModel
 
 __all__ = ["Cell", "Gripper", "Turntable"]
 

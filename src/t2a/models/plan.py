@@ -8,7 +8,7 @@ import numpy as np
 from pydantic import Field, model_validator
 from pydantic_core import PydanticCustomError
 
-from t2a.models._base import Array, T2AModel
+from t2a.models.base import Array, T2AModel
 from t2a.models.cell import Cell
 from t2a.models.directions import Direction
 from t2a.models.library import ComponentLibrary

@@ -7,7 +7,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import Field, model_validator
 
-from t2a.models._base import Array, T2AModel
+from t2a.models.base import Array, T2AModel
 
 __all__ = ["VoxelGrid"]
 

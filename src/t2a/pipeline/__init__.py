@@ -17,9 +17,9 @@ from t2a._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from t2a.pipeline.design import STAGES, Design
+    from t2a.pipeline.html_report import render_report
     from t2a.pipeline.options import DesignOptions
     from t2a.pipeline.program import write_program
-    from t2a.pipeline.report import render_report
     from t2a.pipeline.runfolder import load_design, save_design
     from t2a.pipeline.runstate import RunState, run_state
     from t2a.pipeline.simulate import simulate_design
@@ -45,7 +45,7 @@ __getattr__, __dir__ = lazy_exports(
         "DesignOptions": "t2a.pipeline.options",
         "RunState": "t2a.pipeline.runstate",
         "load_design": "t2a.pipeline.runfolder",
-        "render_report": "t2a.pipeline.report",
+        "render_report": "t2a.pipeline.html_report",
         "run_state": "t2a.pipeline.runstate",
         "save_design": "t2a.pipeline.runfolder",
         "simulate_design": "t2a.pipeline.simulate",

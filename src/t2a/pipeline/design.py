@@ -21,9 +21,9 @@ from typing import Any
 
 from t2a.errors import FeasibilityError, RenderError, StageError, T2AError
 from t2a.models import AssemblyPlan, Assignment, LabeledFaces, Mesh, VoxelGrid
+from t2a.models.images import Images
 from t2a.pipeline.logdir import new_log_dir
 from t2a.pipeline.options import DesignOptions
-from t2a.reason.context import Images
 
 __all__ = ["STAGES", "Design", "StageError"]
 
@@ -406,7 +406,7 @@ class Design:
         return f"Design({', '.join(parts)})"
 
     def _repr_html_(self) -> str:
-        from t2a.pipeline.report import data_uri
+        from t2a.pipeline.html_report import data_uri
 
         s = self.summary()
         rows = "".join(

@@ -10,7 +10,7 @@ from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from t2a._text import label_text
 from t2a.models import Cell, ComponentLibrary
-from t2a.models._base import T2AModel
+from t2a.models.base import T2AModel
 
 __all__ = ["DesignOptions"]
 

@@ -38,6 +38,7 @@ from typing import TYPE_CHECKING, Any
 
 from t2a.errors import RunFolderError, T2AError
 from t2a.models import LabeledFaces, VoxelGrid
+from t2a.models.images import Images
 from t2a.pipeline.meshfile import mesh_from_glb
 from t2a.pipeline.options import DesignOptions
 from t2a.pipeline.runlock import lock_run
@@ -49,7 +50,6 @@ from t2a.pipeline.runswap import (
     recover,
     swap_into_place,
 )
-from t2a.reason.context import Images
 
 if TYPE_CHECKING:
     from t2a.pipeline.design import Design
@@ -84,7 +84,7 @@ def save_design(
             ``force``), busy, or was changed by someone else since ``design``
             was loaded from it.
     """
-    from t2a.pipeline.report import write_report
+    from t2a.pipeline.html_report import write_report
 
     state = run_state(design, force_program=force_program)
     folder = Path(folder).resolve()
@@ -239,9 +239,9 @@ def load_design(cls: type[Design], folder: Path) -> Design:
 def _read_design(cls: type[Design], folder: Path) -> Design:
     import t2a
     from t2a.assembly.export import load_plan
-    from t2a.assembly.stability import StabilityReport
+    from t2a.models.feasibility import FeasibilityReport
+    from t2a.models.stability import StabilityReport
     from t2a.render.views import LabelViews
-    from t2a.robot.report import FeasibilityReport
 
     data = _read_json(folder / "design.json")
     try:

@@ -2,7 +2,7 @@
 
 `run_state` computes each artefact once (the bill of materials, the picture of
 the assembly, the program); `RunState.files` serializes the state into the
-bytes of every file but the report, which `t2a.pipeline.report` renders from
+bytes of every file but the report, which `t2a.pipeline.html_report` renders from
 the same state. So `save_design` writes the folder from one value, and the
 report never reads files back.
 """
@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from t2a.models import AssemblyPlan, LabeledFaces, Mesh, VoxelGrid
+from t2a.models.images import Images
 from t2a.pipeline.options import DesignOptions
-from t2a.reason.context import Images
 
 if TYPE_CHECKING:
     from t2a.pipeline.design import Design

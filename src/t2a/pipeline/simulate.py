@@ -25,7 +25,7 @@ def simulate_design(design: Design, folder: Path, *, gif: Path | None = None) ->
     Raises:
         FeasibilityError: the design skipped the robot check.
     """
-    from t2a.pipeline.report import write_report
+    from t2a.pipeline.html_report import write_report
     from t2a.pipeline.runstate import run_state
 
     options: dict[str, Any] = {}

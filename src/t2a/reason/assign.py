@@ -12,8 +12,9 @@ from typing import Any
 from t2a._text import clean_prompt, clean_request
 from t2a.errors import AssignmentError
 from t2a.models import Assignment, LabeledFaces, Mesh, VoxelGrid
+from t2a.models.images import Images
 from t2a.plugins import get_assigner
-from t2a.reason.context import AssignContext, Images
+from t2a.reason.context import AssignContext
 
 __all__ = ["assign", "feedback"]
 

@@ -4,7 +4,7 @@ An assigner plugin receives one context and returns a `t2a.Assignment`. For a
 first assignment ``previous`` and ``request`` are None; for feedback (the
 paper's task 3) they hold the assignment being revised and the person's words.
 Images are rendered on first use, so assigners that do not need pictures
-never pay for them.
+never pay for them. `Images` (in `t2a.models.images`) is re-exported here.
 """
 
 from __future__ import annotations
@@ -13,25 +13,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from t2a.models import Assignment, LabeledFaces, Mesh, VoxelGrid
+from t2a.models.images import Images
 
 __all__ = ["AssignContext", "Images"]
-
-
-@dataclass(frozen=True)
-class Images:
-    """The pictures a VLM sees.
-
-    Attributes:
-        view: PNG of the shaded axonometric view of the mesh (task 1).
-        labels: PNGs of the labeled voxel model from two (or more) opposite
-            axonometric directions (tasks 2 and 3).
-        label_views: the renderer's full result for the labeled views (anchors,
-            visibility per label and view), or None when not available.
-    """
-
-    view: bytes
-    labels: tuple[bytes, ...]
-    label_views: Any = None
 
 
 @dataclass

@@ -16,14 +16,9 @@ from t2a.errors import RenderError
 from t2a.models import LabeledFaces, Mesh
 from t2a.models.directions import NORMALS
 from t2a.render.camera import Camera, ViewSpec, fit_camera, view_direction, view_name
-from t2a.render.labels import (
-    Anchors,
-    Placement,
-    draw_placements,
-    font_sizes,
-    place_labels,
-    region_anchors,
-)
+from t2a.render.glyphs import font_sizes
+from t2a.render.label_draw import draw_placements
+from t2a.render.label_layout import Anchors, LabelBox, place_labels, region_anchors
 from t2a.render.raster import rasterize
 from t2a.render.scene import FaceScene, box_quads, face_scene, shared_faces
 from t2a.render.shading import (
@@ -82,7 +77,7 @@ _FACING = 1e-9
 class _View:
     png: bytes
     anchors: Anchors
-    placements: dict[int, Placement]
+    placements: dict[int, LabelBox]
 
 
 def _front_faces(scene: FaceScene, camera: Camera) -> np.ndarray:

@@ -10,7 +10,7 @@ from pydantic import ConfigDict, Field, model_validator
 
 from t2a._files import write_atomic
 from t2a.errors import RenderError
-from t2a.models._base import T2AModel
+from t2a.models.base import T2AModel
 
 __all__ = ["LabelPlacement", "LabelViews"]
 

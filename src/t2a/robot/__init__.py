@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from t2a.robot.motion import MotionLimits, motion_limits
     from t2a.robot.params import UR_MODELS, URParams, ur_params
     from t2a.robot.placement import Placement, apply_placement, search_placement
-    from t2a.robot.report import ComponentCheck, FeasibilityReport, Segment, StepCheck
+    from t2a.robot.report import ComponentCheck, FeasibilityReport, MotionStepCheck, Segment
     from t2a.robot.state import SceneState
     from t2a.robot.urdf import ur_urdf
 
@@ -32,10 +32,10 @@ __all__ = [
     "ComponentCheck",
     "FeasibilityReport",
     "MotionLimits",
+    "MotionStepCheck",
     "Placement",
     "SceneState",
     "Segment",
-    "StepCheck",
     "URArm",
     "URParams",
     "analytic_ik",
@@ -60,10 +60,11 @@ __getattr__, __dir__ = lazy_exports(
         "ComponentCheck": "t2a.robot.report",
         "FeasibilityReport": "t2a.robot.report",
         "MotionLimits": "t2a.robot.motion",
+        "MotionStepCheck": "t2a.robot.report",
         "Placement": "t2a.robot.placement",
         "SceneState": "t2a.robot.state",
         "Segment": "t2a.robot.report",
-        "StepCheck": "t2a.robot.report",
+        "StepCheck": "t2a.robot.report",  # deprecated: MotionStepCheck
         "URArm": "t2a.robot.kinematics",
         "URParams": "t2a.robot.params",
         "analytic_ik": "t2a.robot.kinematics",

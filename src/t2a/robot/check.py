@@ -28,13 +28,14 @@ import numpy as np
 
 from t2a.errors import FeasibilityError
 from t2a.models import AssemblyPlan, Cell
+from t2a.models.feasibility import ComponentCheck, FeasibilityReport, MotionLimits, Segment
 from t2a.robot.component import check_component
 from t2a.robot.context import CheckContext, CheckSettings
 from t2a.robot.gripper import MAX_GRASP_SHIFT, MAX_GRASP_TILT
 from t2a.robot.kinematics import URArm
-from t2a.robot.motion import MotionLimits, motion_limits
+from t2a.robot.motion import motion_limits
 from t2a.robot.paths import Leg, transit
-from t2a.robot.report import ComponentCheck, FeasibilityReport, Segment, plan_digest
+from t2a.robot.report import plan_digest
 from t2a.robot.results import StepFailure
 from t2a.robot.state import SceneState
 

@@ -19,12 +19,12 @@ import numpy as np
 
 from t2a.errors import FeasibilityError
 from t2a.models import Component
+from t2a.models.feasibility import ComponentCheck
 from t2a.robot.context import CheckContext
 from t2a.robot.frames import held_size, pose_to_matrix, table_turn
 from t2a.robot.grasps import Grasp, screen
 from t2a.robot.gripper import grasp_candidates, yaw_indices
 from t2a.robot.pick_place import Attempt, attempt
-from t2a.robot.report import ComponentCheck
 from t2a.robot.results import at_every_stop, failed, failed_from
 
 __all__ = ["check_component", "off_plate"]

@@ -15,12 +15,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from t2a.models import AssemblyPlan, Cell, ComponentLibrary
+from t2a.models.feasibility import MotionLimits
 from t2a.robot.collision import CollisionScene
 from t2a.robot.corners import inside_corners
 from t2a.robot.frames import held_size, pose_to_matrix
 from t2a.robot.gripper import MAX_GRASP_SHIFT, MAX_GRASP_TILT
 from t2a.robot.kinematics import URArm
-from t2a.robot.motion import MotionLimits
 
 __all__ = ["CheckContext", "CheckSettings"]
 

@@ -17,10 +17,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from t2a.models import Component, ComponentLibrary
+from t2a.models.feasibility import Step
 from t2a.robot.context import CheckContext
 from t2a.robot.frames import pose_to_matrix, table_turn
 from t2a.robot.gripper import grasp_offset, holding_transform, pick_grasp
-from t2a.robot.report import Step
 from t2a.robot.results import StepFailure
 from t2a.robot.state import SceneState
 

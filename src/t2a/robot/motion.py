@@ -13,18 +13,18 @@ Two kinds of segment, matching what the controller runs:
 
 The community Ruckig has no intermediate waypoints, hence one trajectory per
 segment, each from rest to rest. Times in seconds, angles in radians. Ruckig
-loads when the first trajectory is computed: `MotionLimits` is plain data.
+loads when the first trajectory is computed: `MotionLimits` (plain data, in
+`t2a.models.feasibility`) is re-exported here.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from pydantic import Field
 
 from t2a.errors import FeasibilityError
-from t2a.models._base import Array, T2AModel
+from t2a.models.feasibility import MotionLimits
 from t2a.robot.params import URParams
 
 if TYPE_CHECKING:
@@ -40,22 +40,6 @@ __all__ = [
     "sample_line",
     "sample_transit",
 ]
-
-
-class MotionLimits(T2AModel):
-    """Limits the motion is planned within.
-
-    ``velocity`` is the arm's published joint speed limits times ``speed``;
-    acceleration and jerk are chosen (UR publishes none) and scaled likewise.
-    Linear limits apply to the TCP along straight approach and retreat moves.
-    """
-
-    velocity: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(description="rad/s")
-    acceleration: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(description="rad/s²")
-    jerk: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(description="rad/s³")
-    linear_speed: float = Field(default=0.25, gt=0, description="m/s (movel v)")
-    linear_acceleration: float = Field(default=1.2, gt=0, description="m/s² (movel a)")
-    linear_jerk: float = Field(default=10.0, gt=0, description="m/s³")
 
 
 def motion_limits(

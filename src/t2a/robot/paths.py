@@ -18,10 +18,10 @@ from typing import Literal
 import numpy as np
 import pinocchio as pin
 
+from t2a.models.feasibility import Segment, Step
 from t2a.robot.context import CheckContext
 from t2a.robot.frames import matrix_to_pose
 from t2a.robot.motion import joint_duration, line_duration
-from t2a.robot.report import Segment, Step
 from t2a.robot.results import StepFailure
 from t2a.robot.state import SceneState
 

@@ -16,12 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from t2a.models import Component
+from t2a.models.feasibility import ComponentCheck, MotionStepCheck, Segment
 from t2a.robot.context import CheckContext
 from t2a.robot.frames import matrix_to_pose, pose_to_matrix
 from t2a.robot.grasps import Grasp, candidates, place_frames
 from t2a.robot.gripper import yaw_indices
 from t2a.robot.paths import Leg, collide_path, line, there_and_back, transit
-from t2a.robot.report import ComponentCheck, Segment, StepCheck
 from t2a.robot.results import StepFailure, failed, failed_from, passed
 from t2a.robot.state import SceneState
 
@@ -83,7 +83,7 @@ class Picked:
     t_above: np.ndarray
     q_above: np.ndarray
     segments: tuple[Segment, ...]
-    steps: tuple[StepCheck, ...]
+    steps: tuple[MotionStepCheck, ...]
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,7 +100,7 @@ class Placed:
     yaw: int
     q_pre: np.ndarray
     segments: tuple[Segment, ...]
-    steps: tuple[StepCheck, ...]
+    steps: tuple[MotionStepCheck, ...]
 
 
 def pick(ctx: CheckContext, att: Attempt, q_prev: np.ndarray) -> Picked:

@@ -1,16 +1,10 @@
-"""`FeasibilityReport`: what the checks found, and the checked motion executors run.
+"""`FeasibilityReport` and its timeline: what the checks found, and the motion in time.
 
-Per component there are six steps, after the paper's Appendix B:
-``above_pick`` (transit), ``pick`` (straight down), ``lift`` (straight up,
-holding), ``pre_place`` (transit, holding; ``h_safe`` back from the target
-along the approach), ``place`` (straight along the approach), ``retreat``
-(straight back). Each has the TCP pose it reaches (robot Base frame), the joint
-solution, whether it is reachable and collision-free, and why not.
-
-The motion is a list of `Segment` values: transit segments are joint-space
-straight lines (URScript ``movej``, Ruckig with phase synchronization), line
-segments are straight TCP moves (``movel``) with the joint path solved along
-them. `FeasibilityReport.timeline` samples all of it in time.
+The report models are pure data in `t2a.models.feasibility` (re-exported
+here): `FeasibilityReport`, `ComponentCheck`, `MotionStepCheck` (formerly
+``StepCheck``, still a deprecated alias here), `Segment`. This module adds what
+is computed from them: `timeline` samples the checked motion in time
+(`Timeline`, loading Ruckig on first use), `turn_angles` the turntable's angle.
 
 ``plan_digest`` records which plan was checked (`plan_digest`): the executors
 refuse a report whose digest is not their plan's (`t2a.executors.validate`).
@@ -19,149 +13,37 @@ refuse a report whose digest is not their plan's (`t2a.executors.validate`).
 from __future__ import annotations
 
 import hashlib
-from collections.abc import Iterator
+import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Annotated, Literal
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from pydantic import Field
 
-from t2a.errors import FeasibilityError
-from t2a.models import ComponentLibrary, Turntable
-from t2a.models._base import Array, T2AModel
-from t2a.robot.gripper import grasp_offset, pick_grasp
-from t2a.robot.motion import MotionLimits, sample_line, sample_transit
+from t2a.models.feasibility import (
+    STEPS,
+    ComponentCheck,
+    FeasibilityReport,
+    MotionStepCheck,
+    Segment,
+    Step,
+)
+from t2a.robot.motion import sample_line, sample_transit
 
 if TYPE_CHECKING:
-    from t2a.models import AssemblyPlan
+    from t2a.models import AssemblyPlan, Turntable
 
 __all__ = [
     "STEPS",
     "ComponentCheck",
     "FeasibilityReport",
+    "MotionStepCheck",
     "Segment",
     "Step",
-    "StepCheck",
     "Timeline",
     "plan_digest",
+    "timeline",
     "turn_angles",
 ]
-
-Step = Literal["above_pick", "pick", "lift", "pre_place", "place", "retreat", "home"]
-
-#: The six steps of one pick and place, in order.
-STEPS: tuple[Step, ...] = ("above_pick", "pick", "lift", "pre_place", "place", "retreat")
-
-_Vec6 = Annotated[np.ndarray, Array(np.float64, (6,))]
-
-
-class Segment(T2AModel):
-    """One motion, from rest to rest.
-
-    ``kind`` is ``"transit"`` (joint-space straight line, ``movej``),
-    ``"line"`` (straight TCP move, ``movel``) or ``"turn"`` (the turntable
-    turns from ``table[0]`` to ``table[1]`` while the arm stands still). ``path``
-    holds joint values (rad) along it: the two ends for a transit or a turn, IK
-    solutions at evenly spaced points for a line. TCP poses are in the robot
-    Base frame (m, rotation vector).
-    """
-
-    kind: Literal["transit", "line", "turn"]
-    step: Step
-    component: int = Field(description="index of the component it serves; -1 for home")
-    holding: bool = Field(description="a component is in the gripper")
-    path: Annotated[np.ndarray, Array(np.float64, (None, 6))]
-    tcp_start: _Vec6
-    tcp_end: _Vec6
-    length: float = Field(default=0.0, ge=0, description="TCP path length for a line, m")
-    speed: float = Field(default=0.0, ge=0, description="TCP speed for a line, m/s")
-    duration: float = Field(ge=0, description="s")
-    table: tuple[float, float] = Field(
-        default=(0.0, 0.0),
-        description="turntable angle at the start and the end (rad); equal unless a turn",
-    )
-
-    @property
-    def q_start(self) -> np.ndarray:
-        """Joint values at the start (rad)."""
-        return self.path[0]
-
-    @property
-    def q_end(self) -> np.ndarray:
-        """Joint values at the end (rad)."""
-        return self.path[-1]
-
-
-class StepCheck(T2AModel):
-    """The verdict on one step of one component."""
-
-    step: Step
-    tcp: _Vec6 = Field(description="target TCP pose in the robot Base frame")
-    q: _Vec6 | None = Field(default=None, description="joint solution (rad)")
-    reachable: bool
-    collision_free: bool
-    reason: str = ""
-
-    @property
-    def ok(self) -> bool:
-        """Reachable and collision-free."""
-        return self.reachable and self.collision_free
-
-
-class ComponentCheck(T2AModel):
-    """All steps of one component, and its part of the motion."""
-
-    index: int
-    kind: Literal["structural", "panel"]
-    label: int | None = None
-    pose: _Vec6 = Field(description="target pose in the build frame")
-    steps: tuple[StepCheck, ...]
-    segments: tuple[Segment, ...] = ()
-    grasp_yaw: tuple[int, int] = Field(
-        default=(0, 0), description="quarter turns of the grasp at pick and at place"
-    )
-    grasp_shift: tuple[float, float] = Field(
-        default=(0.0, 0.0),
-        description="the grasp point's offset from the centre of the gripped face at place, "
-        "in the component's target frame (x, y, m); (0, 0) for a centred grasp",
-    )
-    grasp_tilt: tuple[float, float] = Field(
-        default=(0.0, 0.0),
-        description="the tool's tilt off the part's normal at place, an in-plane rotation "
-        "vector in the component's target frame (rad); (0, 0) for a square grasp",
-    )
-    cycle_time: float = Field(default=0.0, ge=0, description="s, gripper actions included")
-    refill: bool = Field(
-        default=False,
-        description="the S1 stack ran empty: the operator refills it before this pick",
-    )
-    table_angle: float = Field(
-        default=0.0,
-        description="turntable angle while this component is placed (rad); its target in "
-        "the cell frame is the build pose turned by it about the build z axis",
-    )
-
-    def grasp(
-        self, library: ComponentLibrary, at: Literal["pick", "place"] = "place"
-    ) -> np.ndarray:
-        """The TCP in the component frame (4x4, m) as checked, at the source or the target.
-
-        Its inverse is the held part in the TCP frame. At the pick the shift and
-        tilt are turned with the part's symmetry (`t2a.robot.gripper.pick_shift`).
-        """
-        k_pick, k_place = self.grasp_yaw
-        if at == "place":
-            return grasp_offset(self.kind, library, k_place, self.grasp_shift, self.grasp_tilt)
-        return pick_grasp(self.kind, library, k_pick, k_place, self.grasp_shift, self.grasp_tilt)
-
-    @property
-    def ok(self) -> bool:
-        """Every step passed."""
-        return all(s.ok for s in self.steps) and len(self.steps) == len(STEPS)
-
-    def failure(self) -> StepCheck | None:
-        """The first failing step, if any."""
-        return next((s for s in self.steps if not s.ok), None)
 
 
 @dataclass(frozen=True)
@@ -234,128 +116,71 @@ def plan_digest(plan: AssemblyPlan) -> str:
     return hashlib.sha256(plan.model_dump_json().encode("utf-8")).hexdigest()
 
 
-class FeasibilityReport(T2AModel):
-    """The checks of a plan in a cell, and the motion that passed them.
+def timeline(
+    report: FeasibilityReport, dt: float = 0.008, turntable: Turntable | None = None
+) -> Timeline:
+    """Sample the whole checked motion of ``report`` every ``dt`` seconds (Ruckig).
 
-    ``ok`` is true when every step of every component is reachable within the
-    joint limits and free of collisions along the motion as it will run.
+    `FeasibilityReport.timeline` calls it. A turn segment is sampled over its
+    ``duration`` with the arm standing still; the table's angle follows
+    `turn_angles`, with ``turntable``'s speed profile when given (pass the
+    cell's table).
     """
-
-    robot: str
-    ok: bool
-    home: _Vec6
-    tcp: _Vec6 = Field(description="the TCP in the tool0 frame")
-    components: tuple[ComponentCheck, ...]
-    final: tuple[Segment, ...] = Field(default=(), description="back to home at the end")
-    limits: MotionLimits
-    gripper_time: float = Field(default=0.5, ge=0, description="s per close or open")
-    margin: float = Field(default=0.001, ge=0, description="box shrink per side, m")
-    resolution: float = Field(default=0.01, gt=0, description="collision sample step, m")
-    placement: tuple[float, float, float] = Field(
-        default=(0.0, 0.0, 0.0), description="x, y (m), yaw (rad) the structure was moved by"
-    )
-    total_time: float = Field(default=0.0, ge=0, description="s, the whole build")
-    final_reason: str = Field(default="", description="why the way back home fails, if it does")
-    plan_digest: str | None = Field(
-        default=None,
-        description="SHA-256 of the checked plan's JSON (`plan_digest`); None in reports "
-        "older than it, which executors refuse",
-    )
-
-    def failures(self) -> list[tuple[int, StepCheck]]:
-        """``(component index, failing step)`` for every failing component."""
-        out = []
-        for c in self.components:
-            bad = c.failure()
-            if bad is not None:
-                out.append((c.index, bad))
-        return out
-
-    def summary(self) -> str:
-        """One line per failing component, or a line saying all passed."""
-        fails = self.failures()
-        if not fails and not self.final_reason:
-            turns = sum(s.kind == "turn" for s in self.segments())
-            refills = sum(c.refill for c in self.components)
-            extra = (f"; the table turns {turns} time(s)" if turns else "") + (
-                f"; the S1 stack is refilled {refills} time(s)" if refills else ""
-            )
-            return (
-                f"all {len(self.components)} components pass; build time "
-                f"{self.total_time:.1f} s{extra}"
-            )
-        lines = [f"{len(fails)} of {len(self.components)} components fail:"]
-        for i, s in fails:
-            c = self.components[i]
-            where = ", ".join(f"{v:.3f}" for v in c.pose[:3])
-            lines.append(f"  component {i} ({c.kind} at {where}): {s.step}: {s.reason}")
-        if self.final_reason:
-            lines.append(f"  {self.final_reason}")
-        return "\n".join(lines)
-
-    def raise_if_infeasible(self) -> None:
-        """Raise `t2a.FeasibilityError` naming each failing component, pose and reason."""
-        if not self.ok:
-            raise FeasibilityError(
-                self.summary() + "\nMove the structure on the plate (check_plan(..., "
-                "search_placement=True)), change the cell, or drop the failing components."
-            )
-
-    def segments(self) -> Iterator[Segment]:
-        """Every segment of the build in order, the way home included."""
-        for c in self.components:
-            yield from c.segments
-        yield from self.final
-
-    def timeline(self, dt: float = 0.008, turntable: Turntable | None = None) -> Timeline:
-        """Sample the whole checked motion every ``dt`` seconds (Ruckig, as planned).
-
-        A turn segment is sampled over its ``duration`` with the arm standing
-        still; the table's angle follows `turn_angles`, with ``turntable``'s speed
-        profile when given (pass the cell's table).
-        """
-        ts, qs, comp, hold, seg, table = [], [], [], [], [], []
-        events: list[tuple[int, str, int]] = []
-        t0 = 0.0
-        n = 0
-        for k, s in enumerate(self.segments()):
-            if s.kind == "transit":
-                t, q = sample_transit(s.path[0], s.path[-1], self.limits, dt)
-            elif s.kind == "turn":
-                steps = max(int(np.ceil(s.duration / dt)), 1)
-                t = np.linspace(0.0, s.duration, steps + 1)
-                q = np.repeat(s.path[:1], len(t), axis=0)
-            else:
-                lim = self.limits.model_copy(update={"linear_speed": s.speed or 1e-3})
-                t, q = sample_line(s.path, s.length, lim, dt)
-            ts.append(t + t0)
-            qs.append(q)
-            comp.append(np.full(len(t), s.component))
-            hold.append(np.full(len(t), s.holding))
-            seg.append(np.full(len(t), k))
-            if s.kind == "turn":
-                table.append(turn_angles(*s.table, t, s.duration, turntable))
-            else:
-                table.append(np.full(len(t), s.table[1]))
-            n += len(t)
-            t0 += float(t[-1])
-            if s.step == "pick":
-                events.append((n - 1, "close", s.component))
-                t0 += self.gripper_time
-            elif s.step == "place":
-                events.append((n - 1, "open", s.component))
-                t0 += self.gripper_time
-        if not ts:
-            z = np.zeros(1)
-            return Timeline(
-                z, self.home.reshape(1, 6), -np.ones(1, int), z.astype(bool), (), z, z.copy()
-            )
+    ts, qs, comp, hold, seg, table = [], [], [], [], [], []
+    events: list[tuple[int, str, int]] = []
+    t0 = 0.0
+    n = 0
+    for k, s in enumerate(report.segments()):
+        if s.kind == "transit":
+            t, q = sample_transit(s.path[0], s.path[-1], report.limits, dt)
+        elif s.kind == "turn":
+            steps = max(int(np.ceil(s.duration / dt)), 1)
+            t = np.linspace(0.0, s.duration, steps + 1)
+            q = np.repeat(s.path[:1], len(t), axis=0)
+        else:
+            lim = report.limits.model_copy(update={"linear_speed": s.speed or 1e-3})
+            t, q = sample_line(s.path, s.length, lim, dt)
+        ts.append(t + t0)
+        qs.append(q)
+        comp.append(np.full(len(t), s.component))
+        hold.append(np.full(len(t), s.holding))
+        seg.append(np.full(len(t), k))
+        if s.kind == "turn":
+            table.append(turn_angles(*s.table, t, s.duration, turntable))
+        else:
+            table.append(np.full(len(t), s.table[1]))
+        n += len(t)
+        t0 += float(t[-1])
+        if s.step == "pick":
+            events.append((n - 1, "close", s.component))
+            t0 += report.gripper_time
+        elif s.step == "place":
+            events.append((n - 1, "open", s.component))
+            t0 += report.gripper_time
+    if not ts:
+        z = np.zeros(1)
         return Timeline(
-            np.concatenate(ts),
-            np.concatenate(qs),
-            np.concatenate(comp).astype(int),
-            np.concatenate(hold).astype(bool),
-            tuple(events),
-            np.concatenate(seg).astype(int),
-            np.concatenate(table),
+            z, report.home.reshape(1, 6), -np.ones(1, int), z.astype(bool), (), z, z.copy()
         )
+    return Timeline(
+        np.concatenate(ts),
+        np.concatenate(qs),
+        np.concatenate(comp).astype(int),
+        np.concatenate(hold).astype(bool),
+        tuple(events),
+        np.concatenate(seg).astype(int),
+        np.concatenate(table),
+    )
+
+
+def __getattr__(name: str) -> Any:
+    """``StepCheck``: the deprecated name of `MotionStepCheck`."""
+    if name == "StepCheck":
+        warnings.warn(
+            "t2a.robot.report.StepCheck is deprecated; use MotionStepCheck "
+            "(t2a.models.feasibility)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return MotionStepCheck
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -3,7 +3,7 @@
 A check that fails raises `StepFailure`, which carries the step, the reason,
 the TCP pose it was at (robot Base frame, 4x4) and whether the pose was
 reachable; the functions here turn passes and failures into the
-`t2a.robot.report` values (`StepCheck`, `ComponentCheck`).
+`t2a.models.feasibility` values (`MotionStepCheck`, `ComponentCheck`).
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ import math
 import numpy as np
 
 from t2a.models import Component
+from t2a.models.feasibility import STEPS, ComponentCheck, MotionStepCheck, Step
 from t2a.robot.frames import matrix_to_pose
-from t2a.robot.report import STEPS, ComponentCheck, Step, StepCheck
 
 __all__ = ["StepFailure", "at_every_stop", "failed", "failed_from", "passed"]
 
@@ -34,9 +34,11 @@ class StepFailure(Exception):
         self.step, self.reason, self.reachable, self.tcp = step, reason, reachable, tcp
 
 
-def passed(step: Step, tcp: np.ndarray, q: np.ndarray) -> StepCheck:
+def passed(step: Step, tcp: np.ndarray, q: np.ndarray) -> MotionStepCheck:
     """A step that passed with the TCP at ``tcp`` (Base frame, 4x4) and joints ``q`` (rad)."""
-    return StepCheck(step=step, tcp=matrix_to_pose(tcp), q=q, reachable=True, collision_free=True)
+    return MotionStepCheck(
+        step=step, tcp=matrix_to_pose(tcp), q=q, reachable=True, collision_free=True
+    )
 
 
 def failed(
@@ -54,13 +56,13 @@ def failed(
     for s in STEPS[STEPS.index(step) :]:
         if s == step:
             out.append(
-                StepCheck(
+                MotionStepCheck(
                     step=s, tcp=pose, reachable=reachable, collision_free=False, reason=reason
                 )
             )
         else:
             out.append(
-                StepCheck(
+                MotionStepCheck(
                     step=s,
                     tcp=pose,
                     reachable=False,

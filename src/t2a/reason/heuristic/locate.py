@@ -7,6 +7,11 @@ others depend on (the seat before the backrest) once.
 
 Thresholds are in cubes (``pitch``) or fractions of the object's height, so
 the rules hold at any resolution of about five cubes across or more.
+
+This stays one module: `Locator` dispatches to the `FINDERS` table and the
+finders call back into the `Locator` for the parts they depend on, so the
+rules, their shared helpers and the locator are one concept (split apart they
+would import each other).
 """
 
 from __future__ import annotations

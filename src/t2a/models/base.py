@@ -1,4 +1,7 @@
-"""Shared machinery of the core models: a frozen pydantic base and numpy array fields.
+"""`T2AModel`, the base of every typed value, and `Array`, its numpy array fields.
+
+Subclass `T2AModel` for a new model (frozen, unknown fields refused) and
+annotate an array field ``Annotated[np.ndarray, Array(dtype, shape)]``.
 
 Arrays inside models are validated for dtype, shape and finiteness, copied and
 made read-only, so a model is a pure value. In JSON an array is a nested list,

@@ -1,0 +1,193 @@
+"""``report.html``: one self-contained page a person reads (images inlined, no network).
+
+The page is rendered from a `t2a.pipeline.runstate.RunState`, the value the run
+folder is written from, never from files read back.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from t2a._files import write_atomic
+
+if TYPE_CHECKING:
+    from t2a.pipeline.runstate import RunState
+
+__all__ = ["data_uri", "render_report", "write_report"]
+
+_CSS = """
+body{font-family:system-ui,-apple-system,'Segoe UI',sans-serif;margin:2rem auto;max-width:72rem;
+color:#222;padding:0 1rem}
+h1{font-size:1.6rem;margin-bottom:.2rem} h2{font-size:1.2rem;margin-top:2rem;
+border-bottom:1px solid #ddd;padding-bottom:.2rem}
+.pics{display:flex;flex-wrap:wrap;gap:1rem} figure{margin:0;flex:1 1 20rem}
+figure img{width:100%;border:1px solid #eee} figcaption{font-size:.85rem;color:#666}
+table{border-collapse:collapse;margin:.5rem 0} td,th{border:1px solid #ddd;padding:.25rem .6rem;
+text-align:left;vertical-align:top} th{background:#f6f6f6}
+.ok{color:#176d2c;font-weight:600} .bad{color:#b3261e;font-weight:600} .muted{color:#777}
+code{background:#f4f4f4;padding:0 .2rem}
+"""
+
+
+def data_uri(png: bytes) -> str:
+    """A ``data:`` URI of PNG bytes, for inlining pictures."""
+    return "data:image/png;base64," + base64.b64encode(png).decode("ascii")
+
+
+def _e(value: Any) -> str:
+    return html.escape(str(value))
+
+
+def _table(rows: list[tuple[Any, ...]], header: tuple[str, ...]) -> str:
+    head = "".join(f"<th>{_e(h)}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{_e(c)}</td>" for c in row) + "</tr>" for row in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def _verdict(flag: bool | None, yes: str, no: str, unknown: str = "not checked") -> str:
+    if flag is None:
+        return f"<span class='muted'>{_e(unknown)}</span>"
+    return f"<span class='ok'>{_e(yes)}</span>" if flag else f"<span class='bad'>{_e(no)}</span>"
+
+
+def _pictures(state: RunState) -> str:
+    figs = []
+    if state.images is not None:
+        figs.append((state.images.view, "shaded view (VLM task 1 input)"))
+        for png, name in zip(state.images.labels, state.label_names):
+            figs.append((png, f"labeled faces, {name} (VLM tasks 2 and 3 input)"))
+    figs.append((state.assembly_png, "the assembly: cubes and panels"))
+    return (
+        "<div class='pics'>"
+        + "".join(
+            f"<figure><img src='{data_uri(png)}' alt='{_e(cap)}'><figcaption>{_e(cap)}"
+            "</figcaption></figure>"
+            for png, cap in figs
+        )
+        + "</div>"
+    )
+
+
+def _assignment_section(state: RunState) -> str:
+    a = state.assignment
+    by = a.method + (f" ({a.provider}, {a.model})" if a.provider else "")
+    out = [
+        f"<p>Panels on labels <b>{_e(', '.join(map(str, a.labels)) or 'none')}</b>"
+        f" for parts <b>{_e(', '.join(a.parts) or '-')}</b>, chosen by <code>{_e(by)}</code>"
+        f" (revision {a.revision}).</p>"
+    ]
+    if a.notes:
+        out.append("<ul>" + "".join(f"<li>{_e(n)}</li>" for n in a.notes) + "</ul>")
+    rows = [
+        (
+            r.revision,
+            r.feedback or "(first assignment)",
+            r.method,
+            ", ".join(map(str, r.labels)) or "none",
+            ", ".join(r.parts) or "-",
+        )
+        for r in state.history.revisions
+    ]
+    out.append("<h3>History</h3>" + _table(rows, ("rev", "request", "by", "labels", "parts")))
+    if a.exchanges:
+        ex = [(x.task, x.reply) for x in a.exchanges]
+        out.append("<h3>Model replies</h3>" + _table(ex, ("task", "raw reply")))
+    return "".join(out)
+
+
+def _faces_section(state: RunState) -> str:
+    chosen = set(state.assignment.labels)
+    rows = []
+    for r in sorted(state.faces.regions, key=lambda r: (r.label is None, r.label or 0)):
+        rows.append(
+            (
+                r.label if r.label is not None else "-",
+                r.direction,
+                len(r.faces),
+                f"{r.centroid[2]:.2f}",
+                "panel" if r.label in chosen else "",
+                "" if r.reachable else r.reason,
+            )
+        )
+    header = ("label", "direction", "voxel faces", "height (m)", "assigned", "unreachable")
+    return _table(rows, header)
+
+
+def _stability_section(state: RunState) -> str:
+    s = state.stability
+    if s is None:
+        return "<p class='muted'>not checked</p>"
+    lines = [f"<p>{_verdict(s.stable, 'stands', 'does not stand')}: {_e(s.message)}</p>"]
+    if s.overhangs:
+        lines.append(
+            "<p>Overhangs held only by magnets: "
+            + _e("; ".join(str(o.model_dump(mode="json")) for o in s.overhangs[:10]))
+            + "</p>"
+        )
+    return "".join(lines)
+
+
+def _robot_section(state: RunState) -> str:
+    f = state.feasibility
+    if f is None:
+        return "<p class='muted'>The robot check was not run.</p>"
+    text = f.summary()
+    verdict = _verdict(f.ok, "the UR20 can build it", "the UR20 cannot build it as planned")
+    out = f"<p>{verdict}</p><pre>{_e(text)}</pre>"
+    cell = state.options.cell
+    if cell.turntable is not None and any(s.kind == "turn" for s in f.segments()):
+        t = cell.turntable
+        out += (
+            "<p>The program turns the turntable: a PLC or the table's controller must answer "
+            f"its handshake (target on output integer register {t.angle_register}, request on "
+            f"output boolean register {t.request_register}, in position on input boolean "
+            f"register {t.done_register}).</p>"
+        )
+    if cell.s1_refill_input is not None and any(c.refill for c in f.components):
+        out += (
+            "<p>The S1 panel stack runs empty: the program waits for the operator to refill it "
+            f"and press the button on digital input {cell.s1_refill_input}.</p>"
+        )
+    return out
+
+
+def _rows(data: dict[str, Any]) -> list[tuple[str, Any]]:
+    """The scalar entries of ``data``, for a two-column table."""
+    return [(k, v) for k, v in data.items() if not isinstance(v, (dict, list))]
+
+
+def render_report(state: RunState) -> str:
+    """The HTML text of the report of a run."""
+    summary = state.summary
+    parts = [
+        "<!doctype html><html lang='en'><head><meta charset='utf-8'>",
+        f"<title>t2a: {_e(state.prompt)}</title><style>{_CSS}</style></head><body>",
+        f"<h1>{_e(state.prompt)}</h1>",
+        f"<p class='muted'>t2a run: {summary.get('cubes', 0)} cubes, "
+        f"{summary.get('panels', 0)} panels, {summary.get('labels', 0)} labeled faces.</p>",
+        _pictures(state),
+        "<h2>Assignment</h2>",
+        _assignment_section(state),
+        "<h2>Labeled faces</h2>",
+        _faces_section(state),
+        "<h2>Bill of materials</h2>",
+        _table(_rows(state.bom.model_dump(mode="json")), ("item", "value")),
+        "<h2>Stability</h2>",
+        _stability_section(state),
+        "<h2>Robot</h2>",
+        _robot_section(state),
+    ]
+    if state.simulation is not None:
+        parts += ["<h2>Simulation</h2>", _table(_rows(state.simulation), ("measure", "value"))]
+    timing_rows = [(k, f"{v:.3f}") for k, v in state.timings.items()]
+    parts += ["<h2>Stage timings</h2>", _table(timing_rows, ("stage", "seconds"))]
+    parts.append("</body></html>")
+    return "\n".join(parts)
+
+
+def write_report(state: RunState, folder: Path) -> Path:
+    """Write ``folder/report.html`` atomically and return its path."""
+    return write_atomic(folder / "report.html", render_report(state))
