@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import importlib
 import sys
+import warnings
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
-__all__ = ["lazy_exports"]
+__all__ = ["deprecated_names", "lazy_exports"]
 
 
 def lazy_exports(
@@ -45,3 +46,20 @@ def lazy_exports(
         return sorted({*names, *lazy_packages, *public})
 
     return __getattr__, __dir__
+
+
+def deprecated_names(module: str, renamed: Mapping[str, tuple[Any, str]]) -> Callable[[str], Any]:
+    """The ``__getattr__`` of ``module`` that still answers to old names.
+
+    ``renamed`` maps each old name to ``(the object, its new dotted name)``; using
+    an old name returns the object with a `DeprecationWarning` naming the new one.
+    """
+
+    def __getattr__(name: str) -> Any:
+        if name not in renamed:
+            raise AttributeError(f"module {module!r} has no attribute {name!r}")
+        value, new = renamed[name]
+        warnings.warn(f"{module}.{name} is deprecated; use {new}", DeprecationWarning, stacklevel=2)
+        return value
+
+    return __getattr__

@@ -19,7 +19,7 @@ import numpy as np
 from scipy import ndimage
 
 from t2a.assembly.components import UP
-from t2a.assembly.corridor import CUBE, PANEL, Blockers, World, corridor_blockers
+from t2a.assembly.corridor import CUBE, PANEL, Blockers, corridor_blockers
 from t2a.assembly.plan_inputs import PlanContext
 from t2a.errors import PlanError
 from t2a.models import NORMALS
@@ -217,16 +217,7 @@ def cube_backs(cells: np.ndarray, ctx: PlanContext) -> np.ndarray:
     ordered later and might go on first); failing that, panels in the way are
     made to wait for the cube (`t2a.assembly.panel_order.panels_after_cubes`).
     """
-    lib = ctx.library
-    world = World(
-        cells,
-        ctx.panel_cells,
-        ctx.panel_dirs,
-        plate_layer=ctx.plate_layer,
-        pitch=float(ctx.grid.pitch),
-        thickness=float(lib.panel_thickness),
-        panel_width=max(lib.panel_size),
-    )
+    world = ctx.world(cells)
     h = float(ctx.cell.safe_height)
     n = len(cells)
     backs = np.full(n, UP, np.int64)
@@ -262,16 +253,7 @@ def same_layer_precedence(
     """Cube -> cubes of its layer that would block one of its panels (padded flat indices)."""
     if len(ctx.panel_cells) == 0:
         return {}
-    lib = ctx.library
-    world = World(
-        world_cells,
-        ctx.panel_cells,
-        ctx.panel_dirs,
-        plate_layer=ctx.plate_layer,
-        pitch=float(ctx.grid.pitch),
-        thickness=float(lib.panel_thickness),
-        panel_width=max(lib.panel_size),
-    )
+    world = ctx.world(world_cells)
     hits = corridor_blockers(
         world,
         ctx.panel_cells,

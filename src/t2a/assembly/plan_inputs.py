@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 from pydantic import ValidationError
 
+from t2a.assembly.corridor import World
 from t2a.errors import AssignmentError, PlanError
 from t2a.models import (
     DIRECTIONS,
@@ -143,6 +144,18 @@ class PlanContext:
     panel_cells: np.ndarray
     panel_dirs: np.ndarray
     panel_labels: np.ndarray
+
+    def world(self, cells: np.ndarray) -> World:
+        """The corridor world of ``cells`` (placed cubes) and this plan's panels."""
+        return World(
+            cells,
+            self.panel_cells,
+            self.panel_dirs,
+            plate_layer=self.plate_layer,
+            pitch=float(self.grid.pitch),
+            thickness=float(self.library.panel_thickness),
+            panel_width=max(self.library.panel_size),
+        )
 
 
 def plan_context(

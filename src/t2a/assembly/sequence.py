@@ -38,7 +38,6 @@ from t2a.assembly.components import (
     make_component,
     panel_approach,
 )
-from t2a.assembly.corridor import World
 from t2a.assembly.cube_order import CubeOrder, cube_backs, order_cubes, same_layer_precedence
 from t2a.assembly.panel_order import panel_sequence
 from t2a.assembly.plan_inputs import PlanContext, plan_context
@@ -60,16 +59,8 @@ __all__ = ["plan_assembly", "replan_panels"]
 def _assemble(
     ctx: PlanContext, cubes: CubeOrder, *, prompt: str | None, labels: tuple[int, ...]
 ) -> AssemblyPlan:
-    lib, grid = ctx.library, ctx.grid
-    world = World(
-        cubes.cells,
-        ctx.panel_cells,
-        ctx.panel_dirs,
-        plate_layer=ctx.plate_layer,
-        pitch=float(grid.pitch),
-        thickness=float(lib.panel_thickness),
-        panel_width=max(lib.panel_size),
-    )
+    lib = ctx.library
+    world = ctx.world(cubes.cells)
     seq = panel_sequence(ctx, cubes, world)
     return AssemblyPlan.model_construct(
         components=tuple(_components(ctx, cubes, seq)),

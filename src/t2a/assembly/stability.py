@@ -30,11 +30,11 @@ they hold only by magnets, and are named whatever the margin.
 from __future__ import annotations
 
 import math
-import warnings
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 
+from t2a._lazy import deprecated_names
 from t2a.assembly.stability_program import (
     Problem,
     Solution,
@@ -278,14 +278,6 @@ def _message(
     return "; ".join(parts)
 
 
-def __getattr__(name: str) -> Any:
-    """``StepCheck``: the deprecated name of `BuildStateCheck`."""
-    if name == "StepCheck":
-        warnings.warn(
-            "t2a.assembly.stability.StepCheck is deprecated; use BuildStateCheck "
-            "(t2a.models.stability)",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return BuildStateCheck
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = deprecated_names(
+    __name__, {"StepCheck": (BuildStateCheck, "t2a.models.stability.BuildStateCheck")}
+)

@@ -277,8 +277,6 @@ def _locked(folder: Path) -> Iterator[None]:
     """Hold the run folder for a read-change-write, so concurrent commands never lose one."""
     from t2a.pipeline.runlock import lock_run
 
-    if folder.exists() and not folder.is_dir():
-        raise T2AError(f"{folder} is a file, not a run folder; give the run's folder")
     with lock_run(folder, on_wait=_waiting):
         yield
 

@@ -18,11 +18,11 @@ objects it knows.
 from __future__ import annotations
 
 import re
-import warnings
-from typing import Any, Literal
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict
 
+from t2a._lazy import deprecated_names
 from t2a._text import NUMBER_WORDS, TENS, clean_prompt, tokens
 from t2a.errors import PromptError
 from t2a.generators.names import CATEGORIES, CATEGORY_WORDS, HINTS
@@ -400,13 +400,6 @@ def _read_counts(words: list[str], used: set[int], text: str) -> tuple[dict[str,
     return counts, counted
 
 
-def __getattr__(name: str) -> Any:
-    """``Request``: the deprecated name of `ObjectRequest`."""
-    if name == "Request":
-        warnings.warn(
-            "t2a.generators.Request is now t2a.generators.ObjectRequest",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return ObjectRequest
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = deprecated_names(
+    __name__, {"Request": (ObjectRequest, "t2a.generators.ObjectRequest")}
+)

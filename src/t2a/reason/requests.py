@@ -3,9 +3,7 @@ kept for existing imports. ``Request`` is the deprecated name of `FeedbackReques
 
 from __future__ import annotations
 
-import warnings
-from typing import Any
-
+from t2a._lazy import deprecated_names
 from t2a.reason.heuristic.reader import parse_request
 from t2a.reason.heuristic.request import (
     Edit,
@@ -27,12 +25,6 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    if name == "Request":
-        warnings.warn(
-            "t2a.reason.requests.Request is now t2a.reason.heuristic.request.FeedbackRequest",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return FeedbackRequest
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = deprecated_names(
+    __name__, {"Request": (FeedbackRequest, "t2a.reason.heuristic.request.FeedbackRequest")}
+)

@@ -13,12 +13,12 @@ refuse a report whose digest is not their plan's (`t2a.executors.validate`).
 from __future__ import annotations
 
 import hashlib
-import warnings
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from t2a._lazy import deprecated_names
 from t2a.models.feasibility import (
     STEPS,
     ComponentCheck,
@@ -173,14 +173,6 @@ def timeline(
     )
 
 
-def __getattr__(name: str) -> Any:
-    """``StepCheck``: the deprecated name of `MotionStepCheck`."""
-    if name == "StepCheck":
-        warnings.warn(
-            "t2a.robot.report.StepCheck is deprecated; use MotionStepCheck "
-            "(t2a.models.feasibility)",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return MotionStepCheck
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__ = deprecated_names(
+    __name__, {"StepCheck": (MotionStepCheck, "t2a.models.feasibility.MotionStepCheck")}
+)
