@@ -7,7 +7,7 @@ import warnings
 import numpy as np
 import pytest
 import trimesh
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 from scipy import ndimage
@@ -379,11 +379,25 @@ def voxel_surface(occupancy: np.ndarray, pitch: float, flip: bool = False) -> tr
     return trimesh.Trimesh(q, faces, process=False)
 
 
+def turning_tunnel() -> np.ndarray:
+    """A solid 6 × 5 × 5 block with a tunnel up from the floor that turns twice.
+
+    The solid cell (4, 2, 1) borders the tunnel at depth 1, (3, 2, 1), and at
+    its dead end, (4, 3, 1): it meets the outside across a face of the surface
+    before the dead end does, which once sent that face into the dead end.
+    """
+    occupancy = np.ones((6, 5, 5), bool)
+    occupancy[(3, 3, 3, 4), (2, 2, 3, 3), (0, 1, 1, 1)] = False
+    return occupancy
+
+
 @settings(max_examples=60, deadline=None)
 @given(
     occupancy=arrays(bool, st.tuples(*[st.integers(1, 6)] * 3)),
     flip=st.booleans(),
 )
+@example(occupancy=turning_tunnel(), flip=False)
+@example(occupancy=turning_tunnel(), flip=True)
 def test_the_surface_of_any_cube_structure_voxelizes_back_to_it(occupancy, flip):
     if not occupancy[:, :, 0].any():
         return

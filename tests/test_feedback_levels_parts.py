@@ -159,7 +159,7 @@ def test_a_coarse_bookcase_with_one_tier_warns(shared_meshes):
     mesh = t2a.normalize(t2a.load_mesh(shared_meshes / "cube_bookcase.obj"))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", t2a.T2AWarning)
-        grid = t2a.voxelize(mesh, 0.25)
+        grid = t2a.voxelize(mesh, 0.4)  # one board level left at this pitch
         faces = t2a.label_faces(grid)
     a = t2a.assign("a cube bookcase", faces, grid=grid)
     with pytest.warns(t2a.T2AWarning, match=r"only 1 level .*finer pitch"):

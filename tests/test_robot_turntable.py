@@ -72,7 +72,7 @@ def test_unreachable_everywhere_names_every_stop():
     report = check_plan(plan)
     ((_, step),) = report.failures()
     assert "no joint solution" in step.reason
-    assert "the stops at 90, -90, 180 deg fail too" in step.reason
+    assert "of its 24 angles: 24 out of reach" in step.reason
 
 
 @pytest.mark.parametrize(

@@ -144,12 +144,23 @@ def add_parser(sub: Any) -> None:
     run.add_argument("--vlm", help="VLM provider for --assigner vlm")
     run.add_argument("--model", help="model name for the provider")
     run.add_argument("--pitch", type=float, help="cube edge in metres (default 0.10)")
-    run.add_argument("--cubes", type=int, default=10, help="cubes across the largest extent")
+    run.add_argument(
+        "--cubes",
+        type=int,
+        help="cubes across the largest extent (default: as many as fit the cell, at most 10)",
+    )
     run.add_argument("--height", type=float, help="real height in metres instead of --cubes")
     run.add_argument("--cell", type=Path, help="robot cell JSON (t2a.Cell)")
     run.add_argument("--up", help="up axis of --mesh if not its own (+y, +z, ...)")
     run.add_argument("--units", help="units of --mesh if not its own (m, cm, mm, inch)")
     run.add_argument("--no-check", action="store_true", help="skip the robot check")
+    run.add_argument(
+        "--repair",
+        action="store_true",
+        help="when the robot cannot build the plan, apply the first repair that makes it "
+        "feasible (move the structure on the plate, move or drop unreachable panels, "
+        "scale down); without it the repairs that would work are only reported",
+    )
     run.add_argument("--simulate", action="store_true", help="also run the pybullet executor")
     run.add_argument(
         "--force",
@@ -193,6 +204,8 @@ def _report(design: Any, folder: Path, as_json: bool) -> None:
         return
     a = design.assignment
     print(f"{design.prompt}: {summary.get('cubes', 0)} cubes, {summary.get('panels', 0)} panels")
+    if design.scale is not None:
+        print(f"  scale: {design.scale.line()}")
     print(f"  panels on labels {list(a.labels)} ({', '.join(a.parts) or 'no parts'}) by {a.method}")
     if design.stability is not None:
         print(f"  stability: {design.stability.message}")
@@ -201,7 +214,23 @@ def _report(design: Any, folder: Path, as_json: bool) -> None:
     print(f"  run folder: {folder} (open report.html)")
 
 
-def _infeasible_exit(design: Any, force: bool) -> int:
+def _try_repairs(design: Any, apply: bool, quiet: bool) -> Any:
+    """Check the repairs of an infeasible plan; with ``apply``, apply the first that works.
+
+    Returns:
+        The applied `t2a.pipeline.repair.Repair`, or None.
+    """
+    if design.feasible is not False:
+        return None
+    if not quiet:
+        print("t2a: the robot cannot build the plan; checking repairs...", file=sys.stderr)
+    if apply:
+        return design.repair()
+    design.repairs()
+    return None
+
+
+def _infeasible_exit(design: Any, force: bool, repaired: bool = False) -> int:
     if design.feasible is False:
         lines = design.feasibility.summary().splitlines()
         print(
@@ -210,6 +239,20 @@ def _infeasible_exit(design: Any, force: bool) -> int:
             + ("" if force else " (no program.script written; --force writes it anyway)"),
             file=sys.stderr,
         )
+        tried = [r for r in design.repair_log if not r.applied]
+        works = [r for r in tried if r.feasible]
+        if works:
+            print(f"t2a: {works[0].line()} (--repair applies it)", file=sys.stderr)
+        elif tried:
+            names = "; ".join(f"{r.kind}: {r.failing} of {r.components} fail" for r in tried)
+            print(f"t2a: no repair saves this plan (tried {names})", file=sys.stderr)
+        elif repaired:
+            print(
+                "t2a: no repair applies to this plan (none of: a better place on the plate, "
+                "moving or dropping failing panels, fewer cubes across); change the cell "
+                "(--cell) or the object",
+                file=sys.stderr,
+            )
         return EXIT_INFEASIBLE
     return 0
 
@@ -254,11 +297,14 @@ def cmd_run(args: argparse.Namespace) -> int:
             progress.finish()
     for w in caught:
         print(f"t2a: warning: {w.message}", file=sys.stderr)
+    applied = _try_repairs(design, args.repair, args.json)
     design.save(folder, force_program=args.force, force=args.force)
     if args.simulate:
         _simulate(design, folder, None)
     _report(design, folder, args.json)
-    return _infeasible_exit(design, args.force)
+    if applied is not None and not args.json:
+        print(applied.line())
+    return _infeasible_exit(design, args.force, args.repair)
 
 
 def _load(folder: Path) -> Any:

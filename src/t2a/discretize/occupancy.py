@@ -12,10 +12,11 @@ when either side is already occupied by other samples. Otherwise, with both
 sides of every such face and all other marked cells taken as walls, it goes
 
 1. away from the side that touches the outside (the empty cells connected to
-   the exterior of the grid), when only one side does. A side that has lost
-   every pair it was in is then known to be empty and
-   stops being a wall, so the outside reaches further in (down a tunnel) in
-   the next round;
+   the exterior of the grid) through a face no on-plane face lies on, when
+   only one side does (a cell next to the outside across an on-plane face is
+   walled off from it, not open to it). A side that has lost every pair it
+   was in is then known to be empty and stops being a wall, so the outside
+   reaches further in (down a tunnel) in the next round;
 2. else to the side its triangles' normals point away from (one vote per
    triangle, whatever its number of samples);
 3. else (a double-sided sheet: no vote) to the side whose next cell along the
@@ -208,7 +209,9 @@ def _resolve_plane_faces(
         walls = occupied.copy()
         walls[p_low[free]] = True
         walls[p_high[free]] = True
-        done, by_outside = _decide_by_outside(walls, occupied, p_low, p_high, free, tuple(shape))
+        done, by_outside = _decide_by_outside(
+            walls, occupied, p_low, p_high, p_axis, free, tuple(shape)
+        )
         pick_high |= by_outside
         rest = free & ~done
         # 2. the winding of the triangles (one vote per triangle)
@@ -239,22 +242,39 @@ def _decide_by_outside(
     occupied: np.ndarray,
     p_low: np.ndarray,
     p_high: np.ndarray,
+    p_axis: np.ndarray,
     free: np.ndarray,
     shape: tuple[int, ...],
 ) -> tuple[np.ndarray, np.ndarray]:
     """Decide free pairs by which side touches the outside; returns (decided, pick high).
 
-    A side touches the outside when a face-neighbour is outside the grid or an
-    empty cell connected to the grid's exterior, with every marked cell and
-    both sides of every undecided pair taken as walls. A pair where exactly one
-    side touches it goes to the other side. A cell that has lost every pair it
-    was in is then known to be empty: it stops being a wall, which lets the
-    outside reach further in (down a tunnel) in the next round.
+    A side touches the outside when, across a face that no pair's on-plane
+    face lies on, its neighbour is outside the grid or an empty cell connected
+    to the grid's exterior, with every marked cell and both sides of every
+    undecided pair taken as walls. (A cell next to the outside across an
+    on-plane face is on the far side of the surface from it: that contact says
+    nothing about its other pairs.) A pair where exactly one side touches it
+    goes to the other side. A cell that has lost every pair it was in is then
+    known to be empty: it stops being a wall, which lets the outside reach
+    further in (down a tunnel) in the next round.
+
+    Args:
+        walls: flat bool grid of the cells taken as walls (updated in place).
+        occupied: flat occupancy from the off-plane samples.
+        p_low, p_high: flat cells on the low and high side of each pair.
+        p_axis: axis of each pair's plane.
+        free: pairs still to decide.
+        shape: grid shape.
     """
+    covered = np.zeros((3, len(walls)), dtype=bool)
+    covered[p_axis, p_low] = True
+    open_faces = [
+        np.pad(~covered[axis].reshape(shape), 1, constant_values=True) for axis in range(3)
+    ]
     done = np.zeros(len(p_low), dtype=bool)
     pick_high = np.zeros(len(p_low), dtype=bool)
     for _ in range(OUTSIDE_ROUNDS):
-        outer = _touches_outside(walls.reshape(shape)).ravel()
+        outer = _touches_outside(walls.reshape(shape), open_faces).ravel()
         out_low, out_high = outer[p_low], outer[p_high]
         open_pair = free & ~done
         new_high = open_pair & out_low & ~out_high
@@ -273,11 +293,14 @@ def _decide_by_outside(
     return done, pick_high
 
 
-def _touches_outside(walls: np.ndarray) -> np.ndarray:
+def _touches_outside(walls: np.ndarray, open_faces: list[np.ndarray]) -> np.ndarray:
     """Bool grid: cells with a face-neighbour outside the grid or in the outside region.
 
     The outside region is the set of cells not in ``walls`` connected through
-    shared faces to the exterior of the grid.
+    shared faces to the exterior of the grid. Only open faces count:
+    ``open_faces[axis]``, padded by one cell on every side like the labelled
+    grid, is True at a cell whose face towards its +``axis`` neighbour has no
+    on-plane face on it.
     """
     free = np.pad(~walls, 1, constant_values=True)
     labels, _ = ndimage.label(free, structure=ndimage.generate_binary_structure(3, 1))
@@ -288,7 +311,10 @@ def _touches_outside(walls: np.ndarray) -> np.ndarray:
         for step in (-1, 1):
             index = list(inner)
             index[axis] = slice(1 + step, outside.shape[axis] - 1 + step)
-            touch |= outside[tuple(index)]
+            neighbour = tuple(index)
+            # the face between a cell and its neighbour is stored at the lower of the two
+            face = inner if step == 1 else neighbour
+            touch |= outside[neighbour] & open_faces[axis][face]
     return touch
 
 

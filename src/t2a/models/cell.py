@@ -72,7 +72,10 @@ class Turntable(T2AModel):
     by ``angle`` rotates the plate and everything on it by ``angle`` (rad,
     counter-clockwise seen from above); the robot and the sources stay.
 
-    The table stops at multiples of ``step``. The robot's program commands it
+    The table stops at multiples of ``step`` (default 15°, 24 stops): the check
+    searches these angles for one from which the arm can place each component
+    (`t2a.robot.component`), so a finer step gives it more ways to present a
+    side, at the price of more angles to screen. The robot's program commands it
     through the controller's general purpose registers with a handshake that a
     PLC or the table's own controller answers (`t2a.executors.urscript`):
     the target angle in millidegrees on output integer register
@@ -85,7 +88,7 @@ class Turntable(T2AModel):
 
     radius: float = Field(default=0.6, gt=0, description="the round top's radius, metres")
     step: float = Field(
-        default=math.pi / 2, gt=0, le=2 * math.pi, description="angle between stops, rad"
+        default=math.pi / 12, gt=0, le=2 * math.pi, description="angle between stops, rad"
     )
     speed: float = Field(default=math.radians(45), gt=0, description="top speed, rad/s")
     acceleration: float = Field(default=math.radians(90), gt=0, description="rad/s^2")

@@ -37,6 +37,7 @@ __all__ = [
     "STEPS",
     "ComponentCheck",
     "FeasibilityReport",
+    "Finding",
     "MotionLimits",
     "MotionStepCheck",
     "Segment",
@@ -49,6 +50,9 @@ Step = Literal["above_pick", "pick", "lift", "pre_place", "place", "retreat", "h
 STEPS: tuple[Step, ...] = ("above_pick", "pick", "lift", "pre_place", "place", "retreat")
 
 _Vec6 = Annotated[np.ndarray, Array(np.float64, (6,))]
+
+#: Failing components a finding leaves on lines of their own in the summary.
+_NAMED = 3
 
 
 class MotionLimits(T2AModel):
@@ -182,6 +186,20 @@ class ComponentCheck(T2AModel):
         return next((s for s in self.steps if not s.ok), None)
 
 
+class Finding(T2AModel):
+    """A cause the screens before the motion check found, shared by several components.
+
+    ``off_plate``: the components rest beside the plate; ``out_of_reach``: no
+    turntable angle brings their pre-place and place within the arm's reach
+    (`t2a.robot.screen`). The summary prints its ``message`` once instead of a
+    line per component.
+    """
+
+    cause: Literal["off_plate", "out_of_reach"]
+    components: tuple[int, ...] = Field(description="indices of the components it fails")
+    message: str = Field(description="one line: how many, the limit, the measure, what to do")
+
+
 class FeasibilityReport(T2AModel):
     """The checks of a plan in a cell, and the motion that passed them.
 
@@ -209,6 +227,11 @@ class FeasibilityReport(T2AModel):
         description="SHA-256 of the checked plan's JSON (`t2a.robot.report.plan_digest`); "
         "None in reports older than it, which executors refuse",
     )
+    findings: tuple[Finding, ...] = Field(
+        default=(),
+        description="causes the screens found before the motion check, each shared by "
+        "several failing components; () in reports older than them",
+    )
 
     def failures(self) -> list[tuple[int, MotionStepCheck]]:
         """``(component index, failing step)`` for every failing component."""
@@ -220,7 +243,11 @@ class FeasibilityReport(T2AModel):
         return out
 
     def summary(self) -> str:
-        """One line per failing component, or a line saying all passed."""
+        """A line per finding and per other failing component, or a line saying all passed.
+
+        A finding of at most three components leaves them on lines of their own
+        (pose and reason); a larger one is one line for all of them.
+        """
         fails = self.failures()
         if not fails and not self.final_reason:
             turns = sum(s.kind == "turn" for s in self.segments())
@@ -233,7 +260,12 @@ class FeasibilityReport(T2AModel):
                 f"{self.total_time:.1f} s{extra}"
             )
         lines = [f"{len(fails)} of {len(self.components)} components fail:"]
+        groups = [f for f in self.findings if len(f.components) > _NAMED]
+        grouped = {i for f in groups for i in f.components}
+        lines += [f"  {f.message}" for f in groups]
         for i, s in fails:
+            if i in grouped:
+                continue
             c = self.components[i]
             where = ", ".join(f"{v:.3f}" for v in c.pose[:3])
             lines.append(f"  component {i} ({c.kind} at {where}): {s.step}: {s.reason}")

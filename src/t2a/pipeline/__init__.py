@@ -6,6 +6,8 @@
 - `RunState` (`t2a.pipeline.runstate`): everything a run folder holds, as one
   value; `save_design` / `load_design` (`t2a.pipeline.runfolder`) write and
   read the folder, `render_report` draws ``report.html`` from the state.
+- `fit_cell` (`t2a.pipeline.scale`): the build size that fits the cell, recorded
+  as a `ScaleChoice` (``design.scale``).
 - `write_program` and `simulate_design`: ``program.script`` and ``simulation.json``.
 """
 
@@ -22,6 +24,7 @@ if TYPE_CHECKING:
     from t2a.pipeline.program import write_program
     from t2a.pipeline.runfolder import load_design, save_design
     from t2a.pipeline.runstate import RunState, run_state
+    from t2a.pipeline.scale import ScaleChoice, fit_cell
     from t2a.pipeline.simulate import simulate_design
 
 __all__ = [
@@ -29,6 +32,8 @@ __all__ = [
     "Design",
     "DesignOptions",
     "RunState",
+    "ScaleChoice",
+    "fit_cell",
     "load_design",
     "render_report",
     "run_state",
@@ -44,6 +49,8 @@ __getattr__, __dir__ = lazy_exports(
         "Design": "t2a.pipeline.design",
         "DesignOptions": "t2a.pipeline.options",
         "RunState": "t2a.pipeline.runstate",
+        "ScaleChoice": "t2a.pipeline.scale",
+        "fit_cell": "t2a.pipeline.scale",
         "load_design": "t2a.pipeline.runfolder",
         "render_report": "t2a.pipeline.html_report",
         "run_state": "t2a.pipeline.runstate",

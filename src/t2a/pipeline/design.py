@@ -14,16 +14,19 @@ from __future__ import annotations
 import html
 import shutil
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from t2a.errors import FeasibilityError, RenderError, StageError, T2AError
 from t2a.models import AssemblyPlan, Assignment, LabeledFaces, Mesh, VoxelGrid
 from t2a.models.images import Images
 from t2a.pipeline.logdir import new_log_dir
 from t2a.pipeline.options import DesignOptions
+
+if TYPE_CHECKING:
+    from t2a.pipeline.scale import ScaleChoice
 
 __all__ = ["STAGES", "Design", "StageError"]
 
@@ -54,6 +57,8 @@ class Design:
         prompt: the user's description of the object.
         options: the `DesignOptions` of the run.
         mesh: the normalized mesh at build size (build frame, metres).
+        scale: the build size and why (`t2a.pipeline.scale.ScaleChoice`); None for a
+            run folder saved before t2a recorded it.
         grid: the structural cubes.
         faces: the labeled exterior faces.
         images: shaded view and labeled views (`t2a.reason.context.Images`).
@@ -70,6 +75,7 @@ class Design:
         self.prompt = prompt
         self.options = options
         self.mesh: Mesh | None = None
+        self.scale: ScaleChoice | None = None
         self.grid: VoxelGrid | None = None
         self.faces: LabeledFaces | None = None
         self.images: Images | None = None
@@ -79,6 +85,15 @@ class Design:
         self.feasibility: Any = None
         self.simulation: dict[str, Any] | None = None
         self.timings: dict[str, float] = {}
+        #: the mesh as generated or loaded, before normalizing (None after `load`); the
+        #: ``scale`` repair re-runs from it
+        self.source_mesh: Mesh | None = None
+        #: the structure's move on the plate made by a ``place`` repair: (x m, y m, yaw rad)
+        self.placement: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        #: the repairs applied and proposed (`t2a.pipeline.repair.Repair`), oldest first
+        self.repair_log: list[Any] = []
+        self._repair_outcomes: list[Any] = []
+        self._repaired_for: tuple[Any, tuple[str, ...] | None] | None = None
         # labels -> (plan, stability, feasibility): undo and repeated requests reuse them
         self._checked: dict[tuple[int, ...], tuple[Any, Any, Any]] = {}
         #: (run folder, sha256 of its design.json) of the last save or load, so that a
@@ -144,32 +159,26 @@ class Design:
         self.timings[name] = time.perf_counter() - start
         progress(name, "done")
 
-    def _run(self, mesh_path: Path | None, progress: Progress) -> None:
+    def _run(self, mesh_path: Path | Mesh | None, progress: Progress) -> None:
         import t2a
 
         opts = self.options
         with self._stage("generate", progress):
-            if mesh_path is not None:
+            if isinstance(mesh_path, Mesh):
+                raw = mesh_path
+            elif mesh_path is not None:
                 raw = t2a.load_mesh(mesh_path)
             else:
                 raw = t2a.generate(
                     self.prompt, generator=opts.generator, seed=opts.seed, **opts.generator_options
                 )
+            self.source_mesh = raw
         with self._stage("normalize", progress):
-            from t2a.pipeline.scale import fit_mesh
-
-            self.mesh = fit_mesh(
-                raw,
-                pitch=opts.cube_edge,
-                cubes=opts.cubes,
-                height=opts.height,
-                up=opts.up,
-                units=opts.units,
-            )
+            self.mesh = t2a.normalize(raw, up=opts.up, units=opts.units)
         with self._stage("voxelize", progress):
-            self.grid = t2a.voxelize(
-                self.mesh, opts.cube_edge, max_cubes=opts.max_cubes, islands=opts.islands
-            )
+            from t2a.pipeline.scale import fit_cell
+
+            self.mesh, self.grid, self.scale = fit_cell(self.mesh, opts)
         with self._stage("label", progress):
             self.faces = t2a.label_faces(self.grid, approach_distance=opts.cell.safe_height)
         with self._stage("render", progress):
@@ -231,7 +240,11 @@ class Design:
             return
         with self._stage("plan", progress):
             if replan and self.plan is not None:
-                self.plan = t2a.replan_panels(self.plan, self.grid, self.faces, self.assignment)
+                from t2a.pipeline.repair_moves import replan_placed
+
+                self.plan = replan_placed(
+                    self.plan, self.grid, self.faces, self.assignment, self.placement
+                )
             else:
                 self.plan = t2a.plan_assembly(
                     self.grid, self.faces, self.assignment, cell=opts.cell, library=opts.library
@@ -306,6 +319,7 @@ class Design:
         out: dict[str, Any] = {"prompt": self.prompt}
         if self.grid is not None:
             out["cubes"] = self.grid.count
+        out["scale"] = None if self.scale is None else self.scale.model_dump(mode="json")
         if self.faces is not None:
             out["labels"] = len(self.faces.labels)
         if self.history is not None:
@@ -322,8 +336,118 @@ class Design:
         if self.stability is not None:
             out["stable"] = bool(self.stability.stable)
         out["feasible"] = self.feasible
+        if self.repair_log:
+            out["repairs"] = [r.model_dump(mode="json") for r in self.repair_log]
+        if self.placement != (0.0, 0.0, 0.0):
+            out["placement"] = list(self.placement)
         out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
         return out
+
+    def repairs(self, *, every: bool = False, kinds: Sequence[str] | None = None) -> list[Any]:
+        """Propose and check the repairs of an infeasible plan (`t2a.pipeline.repair`).
+
+        Tried cheapest first: ``place`` (move or turn the structure on the
+        plate: the object stays as it is), ``move`` (an infeasible label's panels
+        to the other side of the same part: the function stays), ``drop`` (leave
+        those panels out: a function is lost and named), ``scale`` (whole cubes
+        fewer across: the whole pipeline runs again). Each tried repair costs one
+        robot check of the whole plan, ``scale`` a whole run, so by default the
+        search stops at the first that works. Nothing is applied; `repair` does.
+
+        Args:
+            every: check every repair instead of stopping at the first that works.
+            kinds: only these kinds (`t2a.pipeline.repair.KINDS`), e.g. ``("move",
+                "drop")`` to keep the structure where it stands.
+
+        Returns:
+            The checked `t2a.pipeline.repair.Repair` list, in the order tried (also
+            in ``repair_log`` and `summary`); empty when the plan is feasible or
+            was not checked. Its time is ``timings["repair"]`` (s).
+        """
+        from t2a.pipeline.repair import propose_repairs
+
+        start = time.perf_counter()
+        self._repair_outcomes = propose_repairs(self, every=every, kinds=kinds)
+        self._repaired_for = (self.plan, None if kinds is None else tuple(kinds))
+        self.timings["repair"] = time.perf_counter() - start
+        tried = [o.repair for o in self._repair_outcomes]
+        self.repair_log = [r for r in self.repair_log if r.applied] + tried
+        return tried
+
+    def repair(self, *, kinds: Sequence[str] | None = None) -> Any:
+        """Apply the first repair that makes the plan feasible (see `repairs`).
+
+        The repairs `repairs` checked for the current plan are reused, else they
+        are checked now (only ``kinds``, when given). ``place`` moves the plan
+        (``placement`` keeps the move); ``move`` and ``drop`` push a revision of
+        the assignment (its ``feedback`` says "repair: ..."), so `undo` steps
+        back over them; ``scale`` replaces the grid, faces, views and history by
+        those of the smaller object. Feedback after a repair revises the
+        repaired assignment and keeps the placement; a plan that feedback makes
+        infeasible again is not repaired until `repair` is called again.
+
+        Returns:
+            The applied `t2a.pipeline.repair.Repair` (``applied`` True), or None when
+            no repair makes the plan feasible (the design is unchanged).
+        """
+        from t2a.pipeline.repair import apply_first_repair
+
+        wanted = None if kinds is None else tuple(kinds)
+        done = self._repaired_for
+        if done is None or done[0] is not self.plan or done[1] != wanted:
+            self.repairs(kinds=wanted)
+        chosen = apply_first_repair(self, self._repair_outcomes)
+        if chosen is None:
+            return None
+        applied = chosen.repair.model_copy(update={"applied": True})
+        self.repair_log = [applied if r is chosen.repair else r for r in self.repair_log]
+        self._repair_outcomes, self._repaired_for = [], None
+        return applied
+
+    def run_from_source(self, mesh: Mesh | None, *, progress: Progress | None = None) -> None:
+        """Run the pipeline from the normalize stage on ``mesh`` (as generated or loaded).
+
+        Raises:
+            T2AError: ``mesh`` is None (a design read from a run folder keeps only
+                its normalized mesh, not the source).
+            StageError: a stage failed.
+        """
+        if mesh is None:
+            raise T2AError(
+                "this design has no source mesh (a run folder keeps only the normalized "
+                "mesh); run it again from its prompt or mesh file to re-scale it"
+            )
+        self._run(mesh, progress or _quiet)
+
+    def take_over(self, other: Design) -> None:
+        """Use the stage results of ``other`` (the same prompt re-run, e.g. re-scaled)."""
+        for name in ("options", "mesh", "grid", "faces", "images", "history", "plan"):
+            setattr(self, name, getattr(other, name))
+        self.stability, self.feasibility = other.stability, other.feasibility
+        if hasattr(other, "scale"):
+            self.scale = other.scale
+        self.simulation = None
+        self.placement = (0.0, 0.0, 0.0)
+        self._checked = dict(other._checked)
+        if other.vlm_log.exists():
+            with self.vlm_log.open("ab") as log:
+                log.write(other.vlm_log.read_bytes())
+
+    def forget_checks(self) -> None:
+        """Drop every remembered plan and check (they stand where the structure was)."""
+        self._checked.clear()
+
+    def restore_repairs(self, summary: dict[str, Any]) -> None:
+        """Read ``repairs`` and ``placement`` back from a saved `summary`.
+
+        Raises:
+            ValueError: they are not what `summary` writes.
+        """
+        from t2a.pipeline.repair import Repair
+
+        self.repair_log = [Repair.model_validate(r) for r in summary.get("repairs", [])]
+        x, y, yaw = (float(v) for v in summary.get("placement", (0.0, 0.0, 0.0)))
+        self.placement = (x, y, yaw)
 
     # --- execution -----------------------------------------------------------------------
     def execute(self, name: str, *, check: bool = False, **options: Any) -> Any:

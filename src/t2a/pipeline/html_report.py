@@ -154,6 +154,45 @@ def _robot_section(state: RunState) -> str:
     return out
 
 
+def _scale_line(scale: dict[str, Any] | None) -> str:
+    """The build size and why (`t2a.pipeline.scale.ScaleChoice`), or nothing when unknown."""
+    if scale is None:
+        return ""
+    from t2a.pipeline.scale import ScaleChoice
+
+    return f"<p>Scale: {_e(ScaleChoice.model_validate(scale).line())}</p>"
+
+
+def _repairs_section(repairs: list[dict[str, Any]]) -> str:
+    """The repairs tried on the plan (`t2a.pipeline.repair.Repair`), the applied one first."""
+    from t2a.pipeline.repair import Repair
+
+    tried = [Repair.model_validate(r) for r in repairs]
+    applied = [r for r in tried if r.applied]
+    out = []
+    if applied:
+        out.append("<p>Applied: " + "; ".join(_e(r.line()) for r in applied) + "</p>")
+    elif any(r.feasible for r in tried):
+        out.append(
+            "<p>A repair makes the plan feasible; <code>t2a run --repair</code> applies it.</p>"
+        )
+    else:
+        out.append("<p class='bad'>No repair tried makes the plan feasible.</p>")
+    rows = [
+        (
+            r.kind,
+            r.description,
+            "feasible" if r.feasible else f"{r.failing} of {r.components} fail",
+            ", ".join(r.lost) or "-",
+            f"{r.seconds:.1f}",
+            "applied" if r.applied else "",
+        )
+        for r in tried
+    ]
+    header = ("repair", "change", "robot check", "function lost", "seconds", "")
+    return "".join(out) + _table(rows, header)
+
+
 def _rows(data: dict[str, Any]) -> list[tuple[str, Any]]:
     """The scalar entries of ``data``, for a two-column table."""
     return [(k, v) for k, v in data.items() if not isinstance(v, (dict, list))]
@@ -168,6 +207,7 @@ def render_report(state: RunState) -> str:
         f"<h1>{_e(state.prompt)}</h1>",
         f"<p class='muted'>t2a run: {summary.get('cubes', 0)} cubes, "
         f"{summary.get('panels', 0)} panels, {summary.get('labels', 0)} labeled faces.</p>",
+        _scale_line(summary.get("scale")),
         _pictures(state),
         "<h2>Assignment</h2>",
         _assignment_section(state),
@@ -180,6 +220,8 @@ def render_report(state: RunState) -> str:
         "<h2>Robot</h2>",
         _robot_section(state),
     ]
+    if summary.get("repairs"):
+        parts += ["<h2>Repairs</h2>", _repairs_section(summary["repairs"])]
     if state.simulation is not None:
         parts += ["<h2>Simulation</h2>", _table(_rows(state.simulation), ("measure", "value"))]
     timing_rows = [(k, f"{v:.3f}") for k, v in state.timings.items()]

@@ -12,7 +12,10 @@ from t2a._text import label_text
 from t2a.models import Cell, ComponentLibrary
 from t2a.models.base import T2AModel
 
-__all__ = ["DesignOptions"]
+__all__ = ["DEFAULT_CUBES", "DesignOptions"]
+
+#: Cubes across the largest extent that a run aims at when no scale is asked for.
+DEFAULT_CUBES = 10
 
 
 class DesignOptions(T2AModel):
@@ -20,7 +23,12 @@ class DesignOptions(T2AModel):
 
     Scale: the cube edge is ``pitch`` when given, else ``library.cube_edge``
     (0.10 m). The object is scaled so that its largest extent spans ``cubes``
-    cubes, unless ``height`` (metres) asks for a real height instead.
+    cubes, or so that it is ``height`` metres tall. With neither (``cubes`` None,
+    the default) t2a chooses the size that fits the cell: the largest whole
+    number of cubes across, at most `DEFAULT_CUBES`, at which the cubes fit the
+    plate and the arm's reach (`t2a.pipeline.scale.fit_cell`; ``pitch`` alone
+    still lets the count be chosen). An asked size that cannot fit is refused
+    when ``check_robot`` is on.
 
     Numbers must be finite. The pitch must be larger than the panel thickness
     (panels cover the cube faces), and ``cubes`` at most ``max_cubes`` (an
@@ -37,7 +45,11 @@ class DesignOptions(T2AModel):
     up: str | None = Field(default=None, description="up axis of the input mesh, if not its own")
     units: str | None = Field(default=None, description="units of the input mesh, if not its own")
     pitch: float | None = Field(default=None, gt=0, description="cube edge override, metres")
-    cubes: int = Field(default=10, ge=1, description="cubes across the largest extent")
+    cubes: int | None = Field(
+        default=None,
+        ge=1,
+        description="cubes across the largest extent; None: as many as fit the cell (at most 10)",
+    )
     height: float | None = Field(default=None, gt=0, description="real height, metres")
     max_cubes: int | None = Field(default=20000, ge=1)
     islands: Literal["drop", "join", "keep"] = "drop"
@@ -69,14 +81,21 @@ class DesignOptions(T2AModel):
                 f"cube faces are {thickness:g} m thick, so give a pitch larger than "
                 f"{thickness:g} m (the default cube is {ComponentLibrary().cube_edge:g} m)",
             )
-        if self.height is None and self.max_cubes is not None and self.cubes > self.max_cubes:
+        cubes = self.cubes
+        if (
+            self.height is None
+            and self.max_cubes is not None
+            and cubes is not None
+            and cubes > self.max_cubes
+        ):
             solid = math.floor(self.max_cubes ** (1 / 3) + 1e-9)  # a solid block that wide fits
             _refuse(
                 "cubes",
-                self.cubes,
-                f"an object {self.cubes} cubes across has at least {self.cubes} cubes, over "
+                cubes,
+                f"an object {cubes} cubes across has at least {cubes} cubes, over "
                 f"the budget of {self.max_cubes}; ask for fewer: any shape fits at {solid} "
-                f"cubes across, most shapes at two to three times that (the default is 10)",
+                f"cubes across, most shapes at two to three times that (the default is at most "
+                f"{DEFAULT_CUBES}, as many as fit the cell)",
             )
         if self.pitch is not None and self.pitch != self.library.cube_edge:
             w, h = self.library.panel_size

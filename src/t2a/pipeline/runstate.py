@@ -97,6 +97,7 @@ class RunState:
             "t2a_version": t2a.__version__,
             "prompt": self.prompt,
             "options": self.options.model_dump(mode="json"),
+            "scale": self.summary.get("scale"),
             "timings": self.timings,
             "history": self.history.to_dict(),
             "grid": self.grid.model_dump(mode="json"),

@@ -16,6 +16,7 @@ from t2a._lazy import lazy_exports
 if TYPE_CHECKING:
     from t2a.robot.check import check_plan
     from t2a.robot.context import CheckSettings
+    from t2a.robot.envelope import CellEnvelope, cell_envelope
     from t2a.robot.frames import held_size, matrix_to_pose, pose_to_matrix, table_turn
     from t2a.robot.kinematics import UR20, URArm, analytic_ik
     from t2a.robot.motion import MotionLimits, motion_limits
@@ -28,6 +29,7 @@ if TYPE_CHECKING:
 __all__ = [
     "UR20",
     "UR_MODELS",
+    "CellEnvelope",
     "CheckSettings",
     "ComponentCheck",
     "FeasibilityReport",
@@ -40,6 +42,7 @@ __all__ = [
     "URParams",
     "analytic_ik",
     "apply_placement",
+    "cell_envelope",
     "check_plan",
     "held_size",
     "matrix_to_pose",
@@ -56,6 +59,7 @@ __getattr__, __dir__ = lazy_exports(
     {
         "UR20": "t2a.robot.kinematics",
         "UR_MODELS": "t2a.robot.params",
+        "CellEnvelope": "t2a.robot.envelope",
         "CheckSettings": "t2a.robot.context",
         "ComponentCheck": "t2a.robot.report",
         "FeasibilityReport": "t2a.robot.report",
@@ -69,6 +73,7 @@ __getattr__, __dir__ = lazy_exports(
         "URParams": "t2a.robot.params",
         "analytic_ik": "t2a.robot.kinematics",
         "apply_placement": "t2a.robot.placement",
+        "cell_envelope": "t2a.robot.envelope",
         "check_plan": "t2a.robot.check",
         "held_size": "t2a.robot.frames",
         "matrix_to_pose": "t2a.robot.frames",

@@ -10,14 +10,21 @@ transit moves, straight TCP line for approach and retreat) and checked for
 collisions of the arm, gripper and held component with the plate, the sources
 and the components already placed. Ruckig times each segment.
 
-With a turntable (`t2a.Turntable`, the default cell has one) a component the
-arm cannot place at the table's current angle is tried at the table's other
-stops: the table turns after the lift, while the arm waits above the source
-holding the part, and the turn's sweep of the structure is checked against the
-arm. When the S1 stack runs empty the operator refills it (`Cell.s1_refill_input`).
+With a turntable (`t2a.Turntable`, the default cell has one, stopping every
+15°) a component the arm cannot place at the table's current angle is tried at
+the table's other stops, smallest turn first: the table turns after the lift,
+while the arm waits above the source holding the part, and the turn's sweep of
+the structure is checked against the arm. When the S1 stack runs empty the
+operator refills it (`Cell.s1_refill_input`).
+
+Before any motion, cheap screens (`t2a.robot.screen`) fail the components
+that rest beside the plate or that no table angle brings within reach; they
+are grouped by cause in `FeasibilityReport.findings` (one summary line each)
+and cost no motion check. The rest are checked in full, each angle screened
+first, so a failing component costs about as much as a passing one.
 
 This module runs the plan in build order and returns the report; the work is
-in `t2a.robot.component` (one component at the table's stops),
+in `t2a.robot.component` (one component over the table's angles),
 `t2a.robot.pick_place` (one grasp), `t2a.robot.grasps`, `t2a.robot.paths`
 and `t2a.robot.results`, over the fixed `t2a.robot.context.CheckContext`.
 """
@@ -36,7 +43,8 @@ from t2a.robot.kinematics import URArm
 from t2a.robot.motion import motion_limits
 from t2a.robot.paths import Leg, transit
 from t2a.robot.report import plan_digest
-from t2a.robot.results import StepFailure
+from t2a.robot.results import OUT_OF_REACH, StepFailure, at_every_angle, failed_from
+from t2a.robot.screen import screen_components
 from t2a.robot.state import SceneState
 
 __all__ = ["check_plan"]
@@ -112,7 +120,8 @@ def check_plan(
         offset = (found.x, found.y, found.yaw)
     ctx = CheckContext(plan, cell, arm, limits, settings)
     home = _checked_home(ctx)
-    comps, q, picked, table = _build(ctx, home)
+    hopeless, findings = screen_components(ctx)
+    comps, q, picked, table = _build(ctx, home, hopeless)
     final, final_reason = _return_home(ctx, q, home, picked, table)
     ok = not final_reason and all(c.ok for c in comps)
     total = sum(c.cycle_time for c in comps) + sum(s.duration for s in final)
@@ -131,6 +140,7 @@ def check_plan(
         total_time=total,
         final_reason=final_reason,
         plan_digest=digest,
+        findings=findings,
     )
 
 
@@ -156,9 +166,10 @@ def _checked_home(ctx: CheckContext) -> np.ndarray:
 
 
 def _build(
-    ctx: CheckContext, home: np.ndarray
+    ctx: CheckContext, home: np.ndarray, hopeless: dict[int, StepFailure]
 ) -> tuple[list[ComponentCheck], np.ndarray, int, float]:
-    """Every component in build order from ``home``.
+    """Every component in build order from ``home``; those in ``hopeless`` (failed by
+    the screens, `t2a.robot.screen.screen_components`) fail at once.
 
     Returns:
         The results, the joints (rad) the arm ends at, the panels taken from the S1
@@ -166,12 +177,22 @@ def _build(
     """
     cell = ctx.cell
     q, picked, table = home, 0, 0.0
+    searched = 0  # failing panels that got the grasp search
     comps = []
     for i, comp in enumerate(ctx.plan.components):
         refill = comp.s == 1 and picked >= cell.s1_count and cell.s1_refill_input is not None
         if refill:  # the operator refills the stack before this pick
             picked = 0
-        result, q = check_component(ctx, i, comp, q, picked, table)
+        if i in hopeless:
+            fail = hopeless[i]
+            result = failed_from(i, comp, fail)
+            if not fail.reachable:
+                n = len(ctx.stops)
+                result = at_every_angle(result, ctx.stops[0], {OUT_OF_REACH: n})
+        else:
+            search = searched < ctx.settings.max_grasp_searches
+            result, q = check_component(ctx, i, comp, q, picked, table, search_grasps=search)
+            searched += comp.kind == "panel" and not result.ok
         if refill:
             result = result.model_copy(update={"refill": True})
         if result.ok:

@@ -1,14 +1,27 @@
-"""One component of a plan, checked at the turntable's stops and with other grasps.
+"""One component of a plan, checked over the turntable's angles and with other grasps.
 
-`check_component` tries the table's current angle first, then its other
-stops, smallest turn first; at each angle a screen (`t2a.robot.grasps.screen`:
-IK at pre-place and place, and no collision standing still there, for any
-quarter turn of the grasp) keeps hopeless angles from the full check
-(`t2a.robot.pick_place.attempt`), and the first angle whose full check passes
-wins. When every angle fails with the centred grasp, a panel whose centred
-grasp collides at a place step tries grasp points off the centre of its outer
-face and tilted tools (`t2a.robot.gripper.grasp_candidates`). Angles in rad,
-lengths in m.
+`check_component` tries the table's current angle first (a turn happens only
+when it fails), then the table's other stops (`t2a.Turntable.step`, 15° by
+default), smallest turn first. Each angle passes three screens, cheapest
+first, before the full motion check (`t2a.robot.pick_place.attempt`):
+
+1. reach (`t2a.robot.screen.reach_failure`): closed-form IK of pre-place and
+   place, a fraction of a millisecond; an angle out of reach is never tried
+   again, by any grasp;
+2. standing still (`t2a.robot.grasps.screen`): IK with every branch and no
+   collision at pre-place and place, for any quarter turn of the grasp;
+3. the full check, for at most `CheckSettings.max_angle_tries` angles.
+
+At most `CheckSettings.max_angles` angles get the second screen. The first
+angle whose full check passes wins. When no angle passes with the centred
+grasp, a panel whose centred grasp collides at a place step tries grasp points
+off the centre of its outer face and tilted tools
+(`t2a.robot.gripper.grasp_candidates`) at the first
+`CheckSettings.max_grasp_angles` such angles, at most
+`CheckSettings.max_grasp_screens` screened and `max_grasp_tries` checked in
+full. A failing component reports the
+failure that came nearest to passing (motion over standing still over reach)
+and how every angle ended. Angles in rad, lengths in m.
 """
 
 from __future__ import annotations
@@ -21,13 +34,22 @@ from t2a.errors import FeasibilityError
 from t2a.models import Component
 from t2a.models.feasibility import ComponentCheck
 from t2a.robot.context import CheckContext
-from t2a.robot.frames import held_size, pose_to_matrix, table_turn
+from t2a.robot.frames import pose_to_matrix, table_turn
 from t2a.robot.grasps import Grasp, screen
 from t2a.robot.gripper import grasp_candidates, yaw_indices
 from t2a.robot.pick_place import Attempt, attempt
-from t2a.robot.results import at_every_stop, failed, failed_from
+from t2a.robot.results import (
+    MOTION_FAILS,
+    NOT_TRIED,
+    OUT_OF_REACH,
+    STANDING_HIT,
+    at_every_angle,
+    failed,
+    failed_from,
+)
+from t2a.robot.screen import off_plate, reach_failure
 
-__all__ = ["check_component", "off_plate"]
+__all__ = ["check_component", "table_angles"]
 
 
 def _wrap(angle: float) -> float:
@@ -35,14 +57,28 @@ def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
+def table_angles(stops: tuple[float, ...], table: float) -> list[float]:
+    """The table's ``stops`` (rad) in the order they are tried with the table at ``table``:
+    the current angle first, then the smallest turn, counter-clockwise before clockwise."""
+    return sorted(stops, key=lambda a: (round(abs(_wrap(a - table)), 9), -a))
+
+
 def check_component(
-    ctx: CheckContext, i: int, comp: Component, q_prev: np.ndarray, picked: int, table: float
+    ctx: CheckContext,
+    i: int,
+    comp: Component,
+    q_prev: np.ndarray,
+    picked: int,
+    table: float,
+    *,
+    search_grasps: bool = True,
 ) -> tuple[ComponentCheck, np.ndarray]:
     """Check component ``i`` from joints ``q_prev`` (rad), the table at ``table`` (rad).
 
     ``picked`` panels are gone from the S1 stack. Out-of-reach poses are not
     retried with other grasps: a few centimetres do not bring them in; a
-    candidate grasp that fails the screen is skipped before its motion is checked.
+    candidate grasp that fails the screen is skipped before its motion is
+    checked. ``search_grasps=False`` leaves out the off-centre and tilted grasps.
 
     Returns:
         The component's result, and the joints the arm ends at (``q_prev`` when it fails).
@@ -69,32 +105,51 @@ def check_component(
     if off:
         return failed(i, comp, "place", off, reachable=True, tcp=at_target), q_prev
     ctx.scene.excuse(ctx.corners.get(i, ()))
-    angles = sorted(ctx.stops, key=lambda a: (abs(_wrap(a - table)), -a))
-    first: ComponentCheck | None = None
+    settings = ctx.settings
+    angles = table_angles(ctx.stops, table)
+    outcomes = dict.fromkeys((OUT_OF_REACH, STANDING_HIT, MOTION_FAILS, NOT_TRIED), 0)
+    best: tuple[int, float, ComponentCheck] | None = None  # how near it came, angle, result
     retry: list[float] = []  # angles whose centred grasp collides at a place step
+    screened = tried = 0
     centred = Grasp(comp.kind, ctx.lib)
+    quarters = [(np.zeros(2), np.zeros(2), k) for k in yaw_indices(comp.kind, ctx.lib)]
     for angle in angles:
-        quarters = [(np.zeros(2), np.zeros(2), k) for k in yaw_indices(comp.kind, ctx.lib)]
+        far = reach_failure(ctx, i, angle)
+        if far is not None:
+            outcomes[OUT_OF_REACH] += 1
+            if best is None:
+                best = (0, angle, failed_from(i, comp, far))
+            continue
+        if screened >= settings.max_angles or tried >= settings.max_angle_tries:
+            outcomes[NOT_TRIED] += 1
+            continue
+        screened += 1
         fail = screen(ctx, i, comp, picked, angle, quarters, q_prev)
         if fail is None:
+            tried += 1
             result, q = attempt(ctx, Attempt(i, comp, picked, centred, table, angle), q_prev)
             if result.ok:
                 return result, q
+            outcomes[MOTION_FAILS] += 1
+            rank = 2
         else:
             result = failed_from(i, comp, fail)
-        first = first or result
+            outcomes[STANDING_HIT] += 1
+            rank = 1
+        if best is None or rank > best[0]:
+            best = (rank, angle, result)
         bad = result.failure()
         if bad is not None and bad.step in ("pre_place", "place", "retreat") and bad.reachable:
             retry.append(angle)
-    assert first is not None
-    settings = ctx.settings
-    if comp.kind == "panel" and max(settings.max_grasp_shift, settings.max_grasp_tilt) > 0:
-        budget = [settings.max_grasp_tries]  # full checks left, over every angle
-        for angle in retry:
+    assert best is not None
+    wide = max(settings.max_grasp_shift, settings.max_grasp_tilt) > 0
+    if comp.kind == "panel" and wide and search_grasps:
+        budget = [settings.max_grasp_tries, settings.max_grasp_screens]  # left, all angles
+        for angle in retry[: settings.max_grasp_angles]:
             found = _grasp_search(ctx, i, comp, q_prev, picked, table, angle, budget)
             if found is not None:
                 return found
-    return at_every_stop(first, angles), q_prev
+    return at_every_angle(best[2], best[1], outcomes), q_prev
 
 
 def _grasp_search(
@@ -110,7 +165,7 @@ def _grasp_search(
     """The first off-centre or tilted grasp of a panel that passes at ``angle``, if any.
 
     The table stands at ``table`` for the pick. ``budget`` holds the number of
-    full checks still allowed; each one spends one.
+    full checks and of screens still allowed; each one spends one.
     """
     pose = table_turn(angle) @ pose_to_matrix(comp.pose)
     to_robot = ctx.base[:3, 3] - pose[:3, 3]
@@ -122,8 +177,9 @@ def _grasp_search(
         ctx.lib, pose[:3, :3], settings.max_grasp_shift, settings.max_grasp_tilt, away
     ):
         for k in yaw_indices(comp.kind, ctx.lib):
-            if budget[0] <= 0:
+            if budget[0] <= 0 or budget[1] <= 0:
                 return None
+            budget[1] -= 1
             if screen(ctx, i, comp, picked, angle, [(shift, tilt, k)], q_prev) is not None:
                 continue
             budget[0] -= 1
@@ -132,34 +188,3 @@ def _grasp_search(
             if alt.ok:
                 return alt, q_alt
     return None
-
-
-def off_plate(ctx: CheckContext, comp: Component) -> str:
-    """Why ``comp`` would stand beside the plate instead of on it ('' when it is on it).
-
-    Only components resting on the plate (their box reaching down to z = 0) are
-    concerned; parts higher up may overhang as the structure holds them.
-    """
-    pose = pose_to_matrix(comp.pose)
-    half = 0.5 * np.abs(pose[:3, :3]) @ held_size(comp.kind, ctx.lib)
-    if pose[2, 3] - half[2] > 1e-3:
-        return ""
-    x, y = pose[0, 3], pose[1, 3]
-    table = ctx.cell.turntable
-    if table is not None:
-        reach = math.hypot(abs(x) + half[0], abs(y) + half[1])
-        if reach > table.radius + 1e-6:
-            return (
-                f"it stands off the plate: its footprint reaches {reach:.3f} m from the "
-                f"plate centre, the turntable's top has a radius of {table.radius} m "
-                "(scale or move the structure, or set a larger Turntable.radius)"
-            )
-        return ""
-    w, d = ctx.cell.plate_size
-    if abs(x) + half[0] > w / 2 + 1e-6 or abs(y) + half[1] > d / 2 + 1e-6:
-        return (
-            f"it stands off the plate: its footprint reaches ({abs(x) + half[0]:.3f}, "
-            f"{abs(y) + half[1]:.3f}) m from the plate centre, the plate is {w} x {d} m "
-            "(scale or move the structure, or set a larger Cell.plate_size)"
-        )
-    return ""

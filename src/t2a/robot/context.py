@@ -11,6 +11,7 @@ poses in the robot Base frame; build poses are in the build frame (m, rad).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -19,7 +20,7 @@ from t2a.models.feasibility import MotionLimits
 from t2a.robot.collision import CollisionScene
 from t2a.robot.corners import inside_corners
 from t2a.robot.frames import held_size, pose_to_matrix
-from t2a.robot.gripper import MAX_GRASP_SHIFT, MAX_GRASP_TILT
+from t2a.robot.gripper import MAX_GRASP_SHIFT, MAX_GRASP_TILT, grasp_offset
 from t2a.robot.kinematics import URArm
 
 __all__ = ["CheckContext", "CheckSettings"]
@@ -38,6 +39,16 @@ class CheckSettings:
         max_grasp_tilt: tool tilt limit off a vertical panel's normal (rad).
         max_tries: grasp candidates (quarter turns and arm branches) tried per move.
         max_grasp_tries: off-centre or tilted grasps whose motion is checked, per component.
+        max_angles: table angles within reach whose standing-still screen runs, per
+            component, for the centred grasp (the others are not tried).
+        max_angle_tries: table angles whose full motion check runs, per component,
+            for the centred grasp.
+        max_grasp_angles: table angles at which a panel's off-centre and tilted
+            grasps are searched, per component.
+        max_grasp_screens: those grasps screened standing still, per component.
+        max_grasp_searches: failing panels per plan that get that search; past
+            them failures are taken to be systematic (a cell or plan to change) and
+            further panels fail without it, so a plan that cannot be built stays cheap.
         coarse_samples: evenly spaced samples of a joint move checked before the dense walk.
         max_line_jump: largest joint change (rad) between neighbouring IK points of
             a straight move before it counts as passing a singularity.
@@ -50,6 +61,11 @@ class CheckSettings:
     max_grasp_tilt: float = MAX_GRASP_TILT
     max_tries: int = 8
     max_grasp_tries: int = 12
+    max_angles: int = 6
+    max_angle_tries: int = 3
+    max_grasp_angles: int = 2
+    max_grasp_screens: int = 24
+    max_grasp_searches: int = 6
     coarse_samples: int = 9
     max_line_jump: float = 0.1
 
@@ -87,7 +103,6 @@ class CheckContext:
         self.plan, self.cell, self.arm, self.limits = plan, cell, arm, limits
         self.settings = settings
         self.lib: ComponentLibrary = plan.library
-        self.scene = CollisionScene(arm, cell, self.lib, plan.components, margin=settings.margin)
         self.base = pose_to_matrix(cell.base_pose)
         self.base_inv = np.linalg.inv(self.base)
         self.tcp = pose_to_matrix(cell.gripper.tcp)
@@ -103,11 +118,33 @@ class CheckContext:
             half = 0.5 * np.abs(rot[2]) @ held_size(c.kind, self.lib)
             tops.append(max(tops[-1], float(c.pose[2] + half)))
         self.tops = tops
-        self.corners = inside_corners(plan.components, self.lib, settings.margin)
         self.lever = np.array(
             [p.reach + tool, p.reach + tool, abs(p.a3) + wrist, wrist, p.d6 + tool, tool]
         )
         self.stops = (0.0,) if cell.turntable is None else tuple(cell.turntable.stops().tolist())
+
+    @cached_property
+    def scene(self) -> CollisionScene:
+        """The collision scene, built on first use (the cheap screens need none)."""
+        return CollisionScene(
+            self.arm, self.cell, self.lib, self.plan.components, margin=self.settings.margin
+        )
+
+    @cached_property
+    def poses(self) -> tuple[np.ndarray, ...]:
+        """Each component's target pose in the build frame (4x4), in build order."""
+        return tuple(pose_to_matrix(c.pose) for c in self.plan.components)
+
+    @cached_property
+    def centred(self) -> dict[str, tuple[np.ndarray, ...]]:
+        """The centred grasp (TCP in the part frame, 4x4) per kind, for each quarter turn."""
+        kinds = ("structural", "panel")
+        return {kind: tuple(grasp_offset(kind, self.lib, k) for k in range(4)) for kind in kinds}
+
+    @cached_property
+    def corners(self) -> dict[int, tuple[int, ...]]:
+        """Panel -> earlier panels it meets at an inside corner (built on first use)."""
+        return inside_corners(self.plan.components, self.lib, self.settings.margin)
 
     def tcp_base(self, build_pose: np.ndarray) -> np.ndarray:
         """A TCP pose in the build frame (4x4) -> the TCP in the robot Base frame."""

@@ -82,15 +82,20 @@ class Candidate:
     q: np.ndarray | None
 
 
-def place_frames(ctx: CheckContext, comp: Component, angle: float) -> tuple[np.ndarray, np.ndarray]:
+def place_frames(
+    ctx: CheckContext, comp: Component, angle: float, pose: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """The component's target with the table at ``angle`` (rad), and the step back from it.
+
+    ``pose`` is the component's pose as a 4x4 matrix when the caller has it
+    (`CheckContext.poses`), else it is made from ``comp.pose``.
 
     Returns:
         ``(target, back)``: the target pose in the cell frame (4x4), and the
         translation (4x4) by ``h_safe`` against the approach to pre-place.
     """
     turn = table_turn(angle)
-    target = turn @ pose_to_matrix(comp.pose)
+    target = turn @ (pose_to_matrix(comp.pose) if pose is None else pose)
     back = np.eye(4)
     back[:3, 3] = -(turn[:3, :3] @ comp.approach) * ctx.cell.safe_height
     return target, back
@@ -152,27 +157,21 @@ def screen(
     Each grasp is ``(shift, tilt, quarter turn)`` (`t2a.robot.gripper.grasp_offset`);
     it passes when both poses have an IK solution within the limits that stands
     free of collisions with the structure turned to ``angle`` (rad). A collision is
-    named for the solution closest to ``q_ref`` (joints, rad).
+    named for the solution closest to ``q_ref`` (joints, rad). Both poses are
+    solved before the collision scene is touched (standing it in a new state
+    costs more than the IK); a centred square grasp holds the part the same way
+    at every quarter turn (its box turns onto itself), so those share one state.
     """
     target, back = place_frames(ctx, comp, angle)
     home = np.asarray(ctx.cell.home_q, float)
     first: StepFailure | None = None
     for shift, tilt, k in grasps:
         g = grasp_offset(comp.kind, ctx.lib, k, shift, tilt)
-        hold = (comp.kind, holding_transform(comp.kind, ctx.lib, k, shift, tilt))
-        ctx.scene.set_state(
-            SceneState.of(
-                placed=i,
-                holding=hold,
-                source_parts=(True, False),
-                stack_picked=picked + 1,
-                table=angle,
-            )
-        )
         poses: tuple[tuple[Step, np.ndarray], ...] = (
             ("pre_place", ctx.tcp_base(back @ target @ g)),
             ("place", ctx.tcp_base(target @ g)),
         )
+        solved: list[tuple[Step, np.ndarray, list[np.ndarray]]] = []
         for step, t in poses:
             found = [ctx.arm.into_limits(q, home) for q in ctx.arm.ik_all(t @ ctx.tcp_inv)]
             sols = [q for q in found if q is not None]
@@ -180,12 +179,28 @@ def screen(
                 first = first or StepFailure(step, ctx.unreachable(t), t, reachable=False)
                 break
             sols.sort(key=lambda q: ctx.travel(q, q_ref))
-            hits = [ctx.scene.collisions(q) for q in sols]
-            if all(hits):  # named for the solution the arm would take, the closest
+            solved.append((step, t, sols))
+        else:
+            centred = not (np.any(shift) or np.any(tilt))
+            hold = holding_transform(comp.kind, ctx.lib, 0 if centred else k, shift, tilt)
+            ctx.scene.set_state(
+                SceneState.of(
+                    placed=i,
+                    holding=(comp.kind, hold),
+                    source_parts=(True, False),
+                    stack_picked=picked + 1,
+                    table=angle,
+                )
+            )
+            for step, t, sols in solved:
+                hits = ctx.scene.collisions(sols[0])
+                if not hits or any(not ctx.scene.collisions(q) for q in sols[1:]):
+                    continue
+                # named for the solution the arm would take, the closest
                 first = first or StepFailure(
-                    step, f"collision standing at {step.replace('_', '-')}: {hits[0][0]}", t
+                    step, f"collision standing at {step.replace('_', '-')}: {hits[0]}", t
                 )
                 break
-        else:
-            return None
+            else:
+                return None
     return first

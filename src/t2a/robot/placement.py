@@ -4,7 +4,13 @@ The plan's poses are in the build frame with the structure where the planner
 put it (centred on the plate). `search_placement` tries positions on a grid
 over the plate (keeping the structure's footprint on it) and quarter-turn
 yaws, and counts for each how many components the arm can reach at both
-pre-place and place (IK within the joint limits, every grasp turn tried).
+pre-place and place (closed-form IK within the joint limits,
+`t2a.robot.screen.solvable`; every grasp turn tried). The grid is also the
+search over the distance from the robot's base: moving the structure towards
+or away from the base on the plate is the only such move the cell allows (the
+base pose is part of the `Cell`). With a turntable the table's stops stand in
+for the yaws (see `search_placement`); without one only quarter turns are
+tried, which keep a square plate's footprint bounds.
 Candidates are tried nearest first to where the planner put the structure;
 the first that reaches every component wins, else the one that reaches the
 most. Collisions are left to `t2a.check_plan`.
@@ -22,6 +28,7 @@ from t2a.models import AssemblyPlan, Cell, Component
 from t2a.robot.frames import held_size, matrix_to_pose, pose_to_matrix, table_turn
 from t2a.robot.gripper import grasp_offset, yaw_indices
 from t2a.robot.kinematics import URArm
+from t2a.robot.screen import solvable
 
 __all__ = ["Placement", "apply_placement", "search_placement"]
 
@@ -80,7 +87,7 @@ def _footprint(plan: AssemblyPlan) -> np.ndarray:
 def _score(plan: AssemblyPlan, cell: Cell, arm: URArm, move: np.ndarray) -> tuple[int, float]:
     base_inv = np.linalg.inv(pose_to_matrix(cell.base_pose))
     tcp_inv = np.linalg.inv(pose_to_matrix(cell.gripper.tcp))
-    seed = np.asarray(cell.home_q, float)
+    home = np.asarray(cell.home_q, float)
     stops = [0.0] if cell.turntable is None else cell.turntable.stops().tolist()
     reached, farthest = 0, 0.0
     for c in plan.components:
@@ -94,11 +101,9 @@ def _score(plan: AssemblyPlan, cell: Cell, arm: URArm, move: np.ndarray) -> tupl
                 g = grasp_offset(c.kind, plan.library, k)
                 place = base_inv @ target @ g
                 pre = base_inv @ back @ target @ g
-                q = arm.ik(pre @ tcp_inv, seed)
-                if q is not None and arm.ik(place @ tcp_inv, q) is not None:
+                if solvable(arm, pre @ tcp_inv, home) and solvable(arm, place @ tcp_inv, home):
                     ok = True
                     farthest = max(farthest, float(np.hypot(*place[:2, 3])))
-                    seed = q
                     break
             if ok:
                 break
@@ -123,7 +128,11 @@ def search_placement(
             as reachable at any of the table's stops.
         arm: the arm (default ``URArm(cell.robot)``).
         step: grid spacing of the positions tried (m).
-        yaws: rotations about z tried (rad).
+        yaws: rotations about z tried (rad). With a turntable a quarter turn that is
+            one of its stops is left out: the structure turned by it at ``(x, y)`` is
+            the structure at yaw 0 at ``(x, y)`` turned back, which the table turns to
+            the same place (a quarter turn maps the grid and the round top onto
+            themselves), so it reaches the same components.
 
     Returns:
         The best `Placement`; among equals, the one nearest the plan's own placement.
@@ -133,8 +142,12 @@ def search_placement(
     table = cell.turntable
     w, d = cell.plate_size if table is None else (2 * table.radius, 2 * table.radius)
     foot = _footprint(plan)
+    if table is not None:
+        stops = table.stops()
+        quarters = np.arange(4) * (math.pi / 2)
+        yaws = [0.0, *(a for a in yaws if not (_among(a, stops) and _among(a, quarters)))]
     candidates = []
-    for yaw in yaws:
+    for yaw in dict.fromkeys(yaws):
         rot = _move(0.0, 0.0, yaw)[:2, :2]
         pts = foot @ rot.T
         lo, hi = (pts.min(axis=0), pts.max(axis=0)) if len(pts) else (np.zeros(2), np.zeros(2))
@@ -156,6 +169,12 @@ def search_placement(
             break  # nothing farther from where the planner put it can do better
     assert best is not None
     return best
+
+
+def _among(angle: float, stops: np.ndarray) -> bool:
+    """Whether ``angle`` (rad) is one of ``stops`` (rad), a whole turn apart or not."""
+    gap = np.remainder(stops - angle + math.pi, 2 * math.pi) - math.pi
+    return bool(np.any(np.abs(gap) < 1e-9))
 
 
 def _beyond(points: np.ndarray, radius: float) -> bool:

@@ -9,6 +9,7 @@ reachable; the functions here turn passes and failures into the
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -16,7 +17,23 @@ from t2a.models import Component
 from t2a.models.feasibility import STEPS, ComponentCheck, MotionStepCheck, Step
 from t2a.robot.frames import matrix_to_pose
 
-__all__ = ["StepFailure", "at_every_stop", "failed", "failed_from", "passed"]
+__all__ = [
+    "MOTION_FAILS",
+    "NOT_TRIED",
+    "OUT_OF_REACH",
+    "STANDING_HIT",
+    "StepFailure",
+    "at_every_angle",
+    "failed",
+    "failed_from",
+    "passed",
+]
+
+#: How a table angle ended for a component, in the words of `at_every_angle`'s note.
+OUT_OF_REACH = "out of reach"
+STANDING_HIT = "colliding standing at pre-place or place"
+MOTION_FAILS = "failing in motion"
+NOT_TRIED = "not tried (CheckSettings.max_angles, max_angle_tries)"
 
 
 class StepFailure(Exception):
@@ -80,18 +97,21 @@ def failed_from(i: int, comp: Component, fail: StepFailure) -> ComponentCheck:
     return failed(i, comp, fail.step, fail.reason, reachable=fail.reachable, tcp=fail.tcp)
 
 
-def at_every_stop(result: ComponentCheck, angles: list[float]) -> ComponentCheck:
-    """``result`` (at the first table angle tried, rad) saying the other stops fail too."""
-    if len(angles) < 2:
+def at_every_angle(
+    result: ComponentCheck, angle: float, outcomes: Mapping[str, int]
+) -> ComponentCheck:
+    """``result`` (the failure at table angle ``angle``, rad) saying how every angle ended.
+
+    ``outcomes`` counts the table's angles by how they ended, in words
+    (``{"out of reach": 14, ...}``); with a single angle ``result`` is returned as it is.
+    """
+    total = sum(outcomes.values())
+    if total < 2:
         return result
-    others = ", ".join(f"{math.degrees(a):.0f}" for a in angles[1:])
+    told = ", ".join(f"{n} {what}" for what, n in outcomes.items() if n)
+    note = f" (turntable at {math.degrees(angle):.0f} deg; of its {total} angles: {told})"
     steps = tuple(
-        s.model_copy(
-            update={
-                "reason": f"{s.reason} (turntable at "
-                f"{math.degrees(angles[0]):.0f} deg; the stops at {others} deg fail too)"
-            }
-        )
+        s.model_copy(update={"reason": s.reason + note})
         if s.reason and not s.reason.startswith("not checked")
         else s
         for s in result.steps

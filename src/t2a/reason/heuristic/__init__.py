@@ -4,7 +4,8 @@
 - `objects`: the table of object functions (which parts of an object need panels).
 - `recognize`: which object of the table a prompt asks for.
 - `descriptors`: geometric descriptors of labeled regions (what it sees).
-- `locate`: the finders that locate a part on the labeled faces.
+- `locate`: the finders that locate a part on the labeled faces (`seating`: seats,
+  backrests and armrests; `found`: what a finder returns).
 - `request`, `cues`, `reader`: a feedback request, the words it is read by, its reading.
 - `revise`: a request applied to the object's parts (task 3).
 """

@@ -50,6 +50,14 @@ class Descriptors:
             horizontal sides just above them (a floor inside walls is 1); 0 otherwise.
         exposed: (n,) fraction of faces whose straight line along the normal never
             meets the object again (the outside of the object is 1).
+        rise: (n,) for upward regions, how high the object stands above the region's
+            edge on the side where it stands highest (the back behind a seat, posts
+            and a rail or a solid board), metres above the region's plane, measured
+            over the edge's faces and the columns just beyond them; 0 when nothing
+            stands above any edge, and for other regions. The rise on a side is the
+            height reached along at least 40% of the region's edge on that side.
+        rise_side: (n,) index into `DIRECTIONS` (``+x``, ``-x``, ``+y``, ``-y``) of the side
+            of that highest rise, seen from the region; -1 when ``rise`` is 0.
         mirror_x: (n,) index of the region mirrored across the plane x = axis x, or -1.
         mirror_y: (n,) index of the region mirrored across the plane y = axis y, or -1.
         layer_radius: (nz,) widest horizontal distance from the axis of the object's
@@ -75,6 +83,8 @@ class Descriptors:
     fill: np.ndarray
     enclosed: np.ndarray
     exposed: np.ndarray
+    rise: np.ndarray
+    rise_side: np.ndarray
     mirror_x: np.ndarray
     mirror_y: np.ndarray
     layer_radius: np.ndarray
@@ -321,6 +331,7 @@ def describe(faces: LabeledFaces, grid: VoxelGrid | None = None) -> Descriptors:
         [np.minimum.reduceat(idx[:, 2], starts), np.maximum.reduceat(idx[:, 2], starts)], axis=1
     )
 
+    rise, rise_side = _rises(idx, fdir, rid, n, occ)
     mirror_x = _mirrors(direction, centroid, area, axis_xy, 0, pitch)
     mirror_y = _mirrors(direction, centroid, area, axis_xy, 1, pitch)
     return Descriptors(
@@ -338,6 +349,8 @@ def describe(faces: LabeledFaces, grid: VoxelGrid | None = None) -> Descriptors:
         fill=fill,
         enclosed=enclosed,
         exposed=exposed,
+        rise=pitch * rise,
+        rise_side=rise_side,
         mirror_x=mirror_x,
         mirror_y=mirror_y,
         layer_radius=body.layer_radius,
@@ -347,6 +360,53 @@ def describe(faces: LabeledFaces, grid: VoxelGrid | None = None) -> Descriptors:
         size=pitch * (body.occupied.max(axis=0) - body.occupied.min(axis=0) + 1),
         pitch=pitch,
     )
+
+
+#: Share of a region's edge on one side that must rise for the side to count.
+_RISE_SHARE = 0.4
+
+
+def _rises(
+    idx: np.ndarray, fdir: np.ndarray, rid: np.ndarray, n: int, occ: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Per region: the rise (cubes) along its upward faces' edge on its highest side,
+    and that side's direction index (-1 for none); see `Descriptors.rise`.
+
+    For an upward face on the region's edge towards a horizontal side, the rise is
+    how many layers above the face the highest cube of its own column or of the
+    column beside it on that side stands (a back may be a frame of posts and a top
+    rail, and may overhang the seat's edge). A side's rise is the
+    ``1 - _RISE_SHARE`` quantile of its edge faces' rises (reached along at least
+    that share of the edge)."""
+    nx, ny, nz = occ.shape
+    # Highest occupied layer at or above each cell of each column (-1 for none).
+    layer = np.where(occ, np.arange(nz)[None, None, :], -1)
+    highest = np.full((nx, ny, nz + 1), -1, dtype=np.int64)
+    highest[:, :, :nz] = np.flip(np.maximum.accumulate(np.flip(layer, axis=2), axis=2), axis=2)
+    up = np.flatnonzero(fdir == UP)
+    f, owner_id = idx[up], rid[up]
+    owner = -np.ones(occ.shape, dtype=np.int64)
+    owner[f[:, 0], f[:, 1], f[:, 2]] = owner_id
+    own = highest[f[:, 0], f[:, 1], f[:, 2] + 1]
+    best = np.zeros(n)
+    side = -np.ones(n, dtype=np.int64)
+    for dd in range(4):
+        nb = f + NORMALS[dd].astype(np.int64)
+        inside = (nb[:, 0] >= 0) & (nb[:, 0] < nx) & (nb[:, 1] >= 0) & (nb[:, 1] < ny)
+        nb = np.where(inside[:, None], nb, 0)
+        edge = ~inside | (owner[nb[:, 0], nb[:, 1], nb[:, 2]] != owner_id)
+        beside = np.where(inside, highest[nb[:, 0], nb[:, 1], nb[:, 2] + 1], -1)
+        rise = np.maximum(np.maximum(own, beside) - f[:, 2], 0)[edge]
+        who = owner_id[edge]
+        # Per region, the quantile of its edge's rises ("lower" interpolation).
+        order = np.lexsort((rise, who))
+        regions, start, count = np.unique(who[order], return_index=True, return_counts=True)
+        pick = start + np.floor((count - 1) * (1 - _RISE_SHARE)).astype(np.int64)
+        h = rise[order][pick].astype(float)
+        higher = h > best[regions]
+        best[regions[higher]] = h[higher]
+        side[regions[higher]] = dd
+    return best, side
 
 
 def _mirrors(

@@ -8,66 +8,24 @@ others depend on (the seat before the backrest) once.
 Thresholds are in cubes (``pitch``) or fractions of the object's height, so
 the rules hold at any resolution of about five cubes across or more.
 
-This stays one module: `Locator` dispatches to the `FINDERS` table and the
-finders call back into the `Locator` for the parts they depend on, so the
-rules, their shared helpers and the locator are one concept (split apart they
-would import each other).
+The finders of seating (seat, backrest, armrest) are in
+`t2a.reason.heuristic.seating`; what a finder returns (`Located`, `tiers`) is
+in `t2a.reason.heuristic.found`. `Locator` dispatches to the `FINDERS` table
+and the finders call back into it for the parts they depend on.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
-from t2a.models.directions import NORMALS
+from t2a.reason.heuristic import seating
 from t2a.reason.heuristic.descriptors import Descriptors
+from t2a.reason.heuristic.found import Located, tiers
+from t2a.reason.heuristic.found import found as _found
 
 __all__ = ["FINDERS", "Located", "Locator", "tiers"]
-
-
-@dataclass(frozen=True)
-class Located:
-    """Regions found for one part.
-
-    Attributes:
-        regions: indices into ``faces.regions`` (labeled regions only), ascending.
-        reason: why these regions, in a sentence; or why none was found.
-        unreachable: regions of the part that have no label (`t2a.label_faces` found
-            them out of the robot's reach), so no panel can go there; ascending.
-    """
-
-    regions: tuple[int, ...]
-    reason: str
-    unreachable: tuple[int, ...] = ()
-
-    def __bool__(self) -> bool:
-        return bool(self.regions)
-
-
-def _fmt(d: Descriptors, idx: np.ndarray) -> str:
-    labels = ", ".join(str(int(d.label[i])) for i in sorted(idx, key=lambda i: d.label[i]))
-    return f"label{'s' if len(idx) > 1 else ''} {labels}"
-
-
-def _found(d: Descriptors, idx: np.ndarray | list[int], why: str) -> Located:
-    idx = np.asarray(sorted(set(int(i) for i in idx)), dtype=int)
-    if len(idx) == 0:
-        return Located((), why)
-    return Located(tuple(int(i) for i in idx), f"{_fmt(d, idx)}: {why}")
-
-
-def tiers(d: Descriptors, regions: tuple[int, ...]) -> list[tuple[int, ...]]:
-    """Group regions into height levels (one cube apart or more), lowest first."""
-    order = sorted(regions, key=lambda i: d.z_mid[i])
-    groups: list[list[int]] = []
-    for i in order:
-        if groups and d.z_mid[i] - d.z_mid[groups[-1][0]] < 0.75 * d.pitch:
-            groups[-1].append(i)
-        else:
-            groups.append([i])
-    return [tuple(g) for g in groups]
 
 
 class Locator:
@@ -146,85 +104,19 @@ def _top(loc: Locator) -> Located:
     if not pool.any():
         return Located((), "there is no upward surface")
     z_top = float(d.z_mid[pool].max())
-    level = pool & (d.z_mid >= z_top - 0.5 * d.pitch)
-    best = int(np.flatnonzero(level)[np.argmax(d.area[level])])
-    idx = loc.coplanar(best, level)
+    # Every piece on the top's plane however small (a top the labelling split), and
+    # the broad pieces a step of one cube lower with nothing above them.
+    plane = d.up & d.labeled & (np.abs(d.z_mid - z_top) < 0.5 * d.pitch)
+    steps = pool & (d.exposed >= 0.5) & (d.z_mid >= z_top - 1.25 * d.pitch)
+    idx = np.flatnonzero(plane | steps)
+    pieces = len(idx)
     return _found(
         d,
         idx,
         f"the highest broad upward surface, at {z_top:.2f} m, "
         f"{d.area[idx].sum():.2f} m² ({100 * d.area[idx].sum() / d.footprint:.0f}% "
-        "of the footprint)",
-    )
-
-
-def _seat(loc: Locator) -> Located:
-    d = loc.d
-    pool = loc.broad_up() & (d.z_mid >= max(0.2 * d.height, 1.5 * d.pitch))
-    if not pool.any():
-        return Located((), "there is no broad upward surface above the floor")
-    best = int(np.flatnonzero(pool)[np.argmax(d.area[pool])])
-    idx = loc.coplanar(best, pool)
-    return _found(
-        d,
-        idx,
-        f"the largest raised upward surface, at {d.z_mid[best]:.2f} m "
-        f"({100 * d.band[best]:.0f}% of the height), {d.area[idx].sum():.2f} m²",
-    )
-
-
-def _backrest(loc: Locator) -> Located:
-    d = loc.d
-    seat = loc.find("seat")
-    if not seat:
-        return Located((), "there is no seat to find a backrest above")
-    s = np.array(seat.regions)
-    seat_z = float(d.z_mid[s].max())
-    seat_xy = np.average(d.centroid[s, :2], axis=0, weights=d.area[s])
-    to_seat = seat_xy - d.centroid[:, :2]
-    dist = np.linalg.norm(to_seat, axis=1)
-    normals = NORMALS[d.direction][:, :2]
-    facing = np.einsum("ij,ij->i", normals, to_seat) / np.maximum(dist, 1e-9)
-    pool = (
-        d.vertical
-        & d.labeled
-        & (d.z_min >= seat_z - 0.5 * d.pitch)
-        & (d.z_max - d.z_min >= 2 * d.pitch)
-        & (d.width >= 2)
-        & (facing >= 0.5)
-    )
-    if not pool.any():
-        return Located((), f"nothing rises above the seat at {seat_z:.2f} m facing it")
-    best = int(np.flatnonzero(pool)[np.argmax(d.area[pool])])
-    idx = loc.coplanar(best, pool)
-    return _found(
-        d,
-        idx,
-        f"the largest face rising above the seat (from {d.z_min[best]:.2f} to "
-        f"{d.z_max[best]:.2f} m) and facing it",
-    )
-
-
-def _armrest(loc: Locator) -> Located:
-    d = loc.d
-    seat = loc.find("seat")
-    if not seat:
-        return Located((), "there is no seat to find armrests beside")
-    seat_z = float(d.z_mid[np.array(seat.regions)].max())
-    back = loc.find("backrest")
-    pool = d.up & d.labeled & (d.z_mid >= seat_z + 1.5 * d.pitch)
-    if back:
-        b = np.array(back.regions)
-        ax = int(d.direction[b[0]]) // 2
-        plane = float(d.centroid[b[0], ax])
-        # Not the top of the backrest itself: within a cube or so behind its face.
-        sign = -1 if d.direction[b[0]] % 2 == 0 else 1
-        behind = sign * (d.centroid[:, ax] - plane)
-        pool &= ~((behind >= -0.25 * d.pitch) & (behind <= 1.5 * d.pitch))
-    return _found(
-        d,
-        np.flatnonzero(pool),
-        f"upward rails above the seat height ({seat_z:.2f} m), beside it",
+        "of the footprint)"
+        + (f", in {pieces} pieces on its plane or a cube's step below it" if pieces > 1 else ""),
     )
 
 
@@ -273,15 +165,20 @@ def _apron(loc: Locator) -> Located:
 
 def _boards(loc: Locator) -> Located:
     d = loc.d
-    pool = loc.broad_up()
+    # Broad boards however small, and narrow floors with a board above them (a
+    # compartment one cube wide); not the narrow open ledges (tops of sides, a plinth).
+    pool = loc.broad_up() | (d.up & d.labeled & (d.exposed < 0.5))
     if not pool.any():
         return Located((), "there is no upward surface")
-    big = pool & (d.area >= 0.3 * d.area[pool].max())
-    idx = np.flatnonzero(big)
+    idx = np.flatnonzero(pool)
     levels = tiers(d, tuple(int(i) for i in idx))
     heights = ", ".join(f"{d.z_mid[g[0]]:.2f}" for g in levels)
+    split = max(len(g) for g in levels)
     return _found(
-        d, idx, f"broad upward boards at {len(levels)} height{'s' * (len(levels) > 1)}: {heights} m"
+        d,
+        idx,
+        f"upward boards at {len(levels)} height{'s' * (len(levels) > 1)}: {heights} m"
+        + (f", up to {split} side by side between dividers" if split > 1 else ""),
     )
 
 
@@ -377,12 +274,16 @@ def _lip(d: Descriptors) -> np.ndarray:
 
 def _outer_walls(loc: Locator) -> Located:
     d = loc.d
-    pool = d.vertical & d.labeled & (d.outward >= 0.3) & (d.exposed >= 0.5)
+    # Facing away from the middle; or, on a concave outline (an L), facing the open
+    # notch: nothing of the object ahead and as tall as a wall (not a leg).
+    notch = (d.exposed >= 0.9) & (d.z_max - d.z_min >= 0.5 * d.height)
+    pool = d.vertical & d.labeled & (d.exposed >= 0.5) & ((d.outward >= 0.3) | notch)
     body = pool & ~_lip(d)
     return _found(
         d,
         np.flatnonzero(body if body.any() else pool),
-        "the vertical faces that face away from the middle, below the top edge",
+        "the vertical faces that face the outside (away from the middle, or into an open "
+        "notch of the outline), below the top edge",
     )
 
 
@@ -492,9 +393,9 @@ def _lamp_base(loc: Locator) -> Located:
 #: Finder name -> rule. Part tables (`t2a.reason.heuristic.objects`) refer to these names.
 FINDERS: dict[str, Callable[[Locator], Located]] = {
     "top": _top,
-    "seat": _seat,
-    "backrest": _backrest,
-    "armrest": _armrest,
+    "seat": seating.seat,
+    "backrest": seating.backrest,
+    "armrest": seating.armrest,
     "legs": _legs,
     "apron": _apron,
     "boards": _boards,

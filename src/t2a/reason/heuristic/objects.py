@@ -53,12 +53,15 @@ class ObjectFunction:
         words: nouns and noun phrases that name it (lower case, singular).
         purpose: one sentence on what the object is for.
         parts: its parts, panel parts first.
+        uses: words (lower case, singular) of what the object is for ("sit", "book"):
+            a prompt that names no object but one of these asks for it.
     """
 
     name: str
     words: tuple[str, ...]
     purpose: str
     parts: tuple[PartFunction, ...]
+    uses: tuple[str, ...] = ()
 
     @property
     def panel_parts(self) -> tuple[PartFunction, ...]:
@@ -194,6 +197,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         ),
         "a seat for one person with a back to lean on",
         (_SEAT, _BACKREST, _ARMREST, _LEGS_PART),
+        ("sit", "sitting", "sit down"),
     ),
     ObjectFunction(
         "stool",
@@ -212,6 +216,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         ("sofa", "couch", "settee", "loveseat", "love seat", "divan", "chesterfield"),
         "an upholstered seat for several people with a back and arms",
         (_SEAT, _BACKREST, _ARMREST, _LEGS_PART),
+        ("lounge", "lie down"),
     ),
     ObjectFunction(
         "coffee table",
@@ -224,6 +229,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         ("desk", "writing desk", "workstation", "work table", "workbench", "secretary"),
         "a table to work at",
         (_TOP, _p("leg", "legs", False, _LEGS, "base", "side"), _APRON),
+        ("work", "write", "writing", "study"),
     ),
     ObjectFunction(
         "table",
@@ -241,6 +247,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         ),
         "a raised flat surface to put things on",
         (_TOP, _p("leg", "legs", False, _LEGS, "base", "pole"), _APRON),
+        ("eat", "dine", "dining", "meal", "put thing on"),
     ),
     ObjectFunction(
         "lamp",
@@ -263,6 +270,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             _p("pole", "pole", False, "the pole only holds the shade up", "leg"),
             _p("base", "lamp_base", False, "the base keeps the lamp upright", "bottom", "leg"),
         ),
+        ("lighting", "illuminate", "read at night"),
     ),
     ObjectFunction(
         "shelf",
@@ -281,6 +289,11 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             "display case",
             "storage unit",
             "cubby",
+            "storage cube",
+            "cube storage",
+            "cube organizer",
+            "cube shelf",
+            "cube bookcase",
         ),
         "stacked boards that hold things at several heights",
         (
@@ -301,6 +314,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
                 "the back closes the tiers off behind; things stand on the boards, not on it",
             ),
         ),
+        ("book", "store book", "display"),
     ),
     ObjectFunction(
         "trash can",
@@ -337,6 +351,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             ),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
+        ("waste", "rubbish", "garbage", "litter"),
     ),
     ObjectFunction(
         "bowl",
@@ -353,6 +368,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             ),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
+        ("fruit", "salad", "soup", "serve"),
     ),
     ObjectFunction(
         "vase",
@@ -369,6 +385,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             ),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
+        ("flower", "bouquet"),
     ),
     ObjectFunction(
         "planter",
@@ -401,6 +418,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             ),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
+        ("plant", "soil", "grow", "herb"),
     ),
     ObjectFunction(
         "box",
@@ -418,6 +436,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             ),
             _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
         ),
+        ("store", "storage", "toy", "keep thing"),
     ),
 )
 

@@ -1,8 +1,10 @@
 """Which object of the table a prompt asks for: `recognize`, and `object_for` with an override.
 
 Recognition reads the head noun of the prompt's first noun phrase, so
-"a lamp for my desk" is a lamp and "a desk chair" is a chair. Words are read
-by `t2a._text.tokens` (lower case, singular).
+"a lamp for my desk" is a lamp and "a desk chair" is a chair. A prompt that
+names no object is read for what the object is for ("something to sit on" is
+a chair, "somewhere for my books" a shelf: `ObjectFunction.uses`). Words are
+read by `t2a._text.tokens` (lower case, singular).
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from t2a._text import find_phrases, tokens
 from t2a.errors import AssignmentError, T2AWarning
 from t2a.reason.heuristic.objects import GENERIC, OBJECTS, ObjectFunction, known_objects
 
-__all__ = ["object_for", "recognize"]
+__all__ = ["object_for", "recognize", "recognize_use"]
 
 _PREPOSITIONS_TEXT = (
     "for with on under beside next by near in into onto to that which who from of "
@@ -25,6 +27,11 @@ _PREPOSITIONS = frozenset(_PREPOSITIONS_TEXT.split())
 #: Every phrase that names an object, as tokens, longest first.
 _OBJECT_PHRASES = sorted(
     ((tuple(tokens(w)), obj) for obj in OBJECTS for w in obj.words), key=lambda item: -len(item[0])
+)
+
+#: Every phrase of what an object is for, as tokens, longest first.
+_USE_PHRASES = sorted(
+    ((tuple(tokens(w)), obj) for obj in OBJECTS for w in obj.uses), key=lambda item: -len(item[0])
 )
 
 
@@ -48,10 +55,28 @@ def recognize(prompt: str) -> ObjectFunction | None:
     return (head[-1] if head else mentions[0])[2]
 
 
+def recognize_use(prompt: str) -> tuple[ObjectFunction, str] | None:
+    """The object a prompt asks for by its use, and the words of that use; or None.
+
+    For prompts that name no object (`recognize` is None): the first mention of
+    what an object of the table is for ("something to *sit* on with a back").
+
+    Args:
+        prompt: the user's description.
+    """
+    words = tokens(prompt)
+    mentions = find_phrases(words, _USE_PHRASES)
+    if not mentions:
+        return None
+    start, end, obj = mentions[0]
+    return obj, " ".join(words[start:end])
+
+
 def object_for(prompt: str, override: str | None = None) -> tuple[ObjectFunction, str]:
     """The object function for a prompt, and a note saying how it was chosen.
 
-    With no known object in the prompt, `GENERIC` (broad top surfaces) with a
+    With no known object in the prompt, the object its use names
+    (`recognize_use`); with neither, `GENERIC` (broad top surfaces) with a
     `t2a.T2AWarning`.
 
     Args:
@@ -69,6 +94,12 @@ def object_for(prompt: str, override: str | None = None) -> tuple[ObjectFunction
             f"the heuristic knows no object {override!r}; it knows {', '.join(known_objects())}"
         )
     found = recognize(prompt)
+    if found is None and (use := recognize_use(prompt)) is not None:
+        obj, words = use
+        return obj, (
+            f"no object named in {prompt!r}, but {words!r} is what a {obj.name} is for: "
+            f"taken as a {obj.name} ({obj.purpose})"
+        )
     if found is None:
         warnings.warn(
             f"the heuristic does not recognise the object in {prompt!r}; it assumes the broad "
