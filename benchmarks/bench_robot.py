@@ -13,6 +13,15 @@ Run: ``python benchmarks/bench_robot.py [--quick]``. Prints, in one process:
 4. With ``--objects``: the paper's objects (`t2a.evaluation.paper.PAPER_BUILDS`)
    through `t2a.Design` at the default cell: components, turns of the table,
    check wall time against the robot time it checks.
+5. With ``--failing``: a tall bin (a 0.8 x 0.8 x 1.0 m open box with 5 cm walls,
+   made with trimesh, panels on its walls by the heuristic) checked as it is at
+   the default cell, then the same plan where it cannot be built: on a smaller
+   turntable (a few corner cubes off its top), with the robot out of reach of
+   all of it, with a 0.6 m gripper body (a harder cell: about a third of the
+   parts fail, and every move that passes costs several times more to check),
+   and on a table with quarter-turn stops (the check before the angle search). Failing components
+   and check time (CPU seconds, which the other jobs on a shared machine do not
+   inflate, and wall seconds) side by side, with the ratio to the feasible check.
 """
 
 from __future__ import annotations
@@ -116,11 +125,77 @@ def bench_objects() -> None:
         )
 
 
+def bin_plan(folder: str) -> t2a.AssemblyPlan:
+    """The heuristic plan of a 0.8 x 0.8 x 1.0 m open box with 5 cm walls, 10 cm cubes."""
+    import trimesh
+
+    w, h, t = 0.8, 1.0, 0.05
+    boxes = [((w, w, t), (0, 0, t / 2))]
+    for sign in (-1, 1):
+        boxes.append(((t, w, h), (sign * (w - t) / 2, 0, h / 2)))
+        boxes.append(((w, t, h), (0, sign * (w - t) / 2, h / 2)))
+    parts = []
+    for size, at in boxes:
+        part = trimesh.creation.box(extents=size)
+        part.apply_translation(at)
+        parts.append(part)
+    path = f"{folder}/bin.stl"
+    trimesh.util.concatenate(parts).export(path)
+    design = t2a.Design.from_mesh(
+        path, "a trash can", pitch=0.1, height=1.0, image_size=64, check_robot=False
+    )
+    return design.plan
+
+
+def bench_failing() -> None:
+    import math
+    import tempfile
+
+    from t2a.models import Gripper, Turntable
+
+    with tempfile.TemporaryDirectory() as folder:
+        plan = bin_plan(folder)
+    default = plan.cell
+    far = default.base_pose.copy()
+    far[1] = -3.5
+    cases = [
+        ("feasible, default cell", default),
+        (
+            "turntable 0.55 m radius",
+            default.model_copy(update={"turntable": Turntable(radius=0.55)}),
+        ),
+        ("robot 3.5 m away", default.model_copy(update={"base_pose": far})),
+        ("gripper body 0.6 m", default.model_copy(update={"gripper": Gripper(body=(0.6, 0.6))})),
+        (
+            "quarter-turn stops",
+            default.model_copy(update={"turntable": Turntable(step=math.pi / 2)}),
+        ),
+    ]
+    n = len(plan.components)
+    print(f"check_plan, a 0.8 x 0.8 x 1.0 m bin ({n} components), feasible and failing:")
+    print(f"  {'case':26s} {'fail':>5s} {'cpu s':>7s} {'wall s':>7s} {'x feasible':>10s}")
+    base = None
+    for name, cell in cases:
+        t0, c0 = time.perf_counter(), time.process_time()
+        report = t2a.check_plan(plan.model_copy(update={"cell": cell}))
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        base = base or cpu
+        fails = len(report.failures())
+        print(f"  {name:26s} {fails:5d} {cpu:7.1f} {wall:7.1f} {cpu / base:10.2f}")
+        if report.findings:
+            for f in report.findings:
+                print(f"    {f.message[:110]}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="IK only")
     ap.add_argument("--objects", action="store_true", help="also the paper's objects")
+    ap.add_argument("--failing", action="store_true", help="only a bin, feasible and failing")
     args = ap.parse_args()
+    if args.failing:
+        bench_failing()
+        return
     bench_ik(200 if args.quick else 1000)
     if args.quick:
         return
