@@ -91,6 +91,13 @@ def test_every_repair_is_checked_and_says_what_it_changes(far_side):
     assert d.plan is far_side.plan and d.feasible is False  # nothing applied
 
 
+def test_a_repair_budget_stops_the_search_after_the_first_repair(far_side):
+    d = _copy(far_side)
+    first = d.repairs(every=True, budget=0.0)  # the first one runs, then time is up
+    assert [r.kind for r in first] == ["place"] and first[0].feasible
+    assert [r.kind for r in d.repairs(every=True, budget=600.0)] == ["place", "move", "drop"]
+
+
 def test_repair_moves_the_panels_and_undo_steps_back(far_side, tmp_path):
     d = _copy(far_side)
     far, near = _label(d, "+y"), _label(d, "-y")

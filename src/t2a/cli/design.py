@@ -226,7 +226,7 @@ def _try_repairs(design: Any, apply: bool, quiet: bool) -> Any:
         print("t2a: the robot cannot build the plan; checking repairs...", file=sys.stderr)
     if apply:
         return design.repair()
-    design.repairs()
+    design.repairs(budget=design.timings.get("check"))  # naming one costs at most ~a check
     return None
 
 
@@ -243,6 +243,13 @@ def _infeasible_exit(design: Any, force: bool, repaired: bool = False) -> int:
         works = [r for r in tried if r.feasible]
         if works:
             print(f"t2a: {works[0].line()} (--repair applies it)", file=sys.stderr)
+        elif tried and not repaired:  # the search stopped at its budget (a check's time)
+            names = "; ".join(f"{r.kind}: {r.failing} of {r.components} fail" for r in tried)
+            print(
+                f"t2a: no repair checked within {design.timings.get('check', 0):.0f} s saves "
+                f"this plan (tried {names}); --repair tries every repair",
+                file=sys.stderr,
+            )
         elif tried:
             names = "; ".join(f"{r.kind}: {r.failing} of {r.components} fail" for r in tried)
             print(f"t2a: no repair saves this plan (tried {names})", file=sys.stderr)

@@ -343,7 +343,13 @@ class Design:
         out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
         return out
 
-    def repairs(self, *, every: bool = False, kinds: Sequence[str] | None = None) -> list[Any]:
+    def repairs(
+        self,
+        *,
+        every: bool = False,
+        kinds: Sequence[str] | None = None,
+        budget: float | None = None,
+    ) -> list[Any]:
         """Propose and check the repairs of an infeasible plan (`t2a.pipeline.repair`).
 
         Tried cheapest first: ``place`` (move or turn the structure on the
@@ -358,6 +364,10 @@ class Design:
             every: check every repair instead of stopping at the first that works.
             kinds: only these kinds (`t2a.pipeline.repair.KINDS`), e.g. ``("move",
                 "drop")`` to keep the structure where it stands.
+            budget: seconds after which no further repair is started (the first
+                is always checked; None: no limit); `t2a run` without ``--repair``
+                gives the robot check's own time, so naming a repair at most about
+                doubles a failing run.
 
         Returns:
             The checked `t2a.pipeline.repair.Repair` list, in the order tried (also
@@ -367,7 +377,7 @@ class Design:
         from t2a.pipeline.repair import propose_repairs
 
         start = time.perf_counter()
-        self._repair_outcomes = propose_repairs(self, every=every, kinds=kinds)
+        self._repair_outcomes = propose_repairs(self, every=every, kinds=kinds, budget=budget)
         self._repaired_for = (self.plan, None if kinds is None else tuple(kinds))
         self.timings["repair"] = time.perf_counter() - start
         tried = [o.repair for o in self._repair_outcomes]

@@ -372,7 +372,11 @@ def _scale(design: Design, cubes: int) -> Outcome | None:
 
 
 def propose_repairs(
-    design: Design, *, every: bool = False, kinds: Sequence[str] | None = None
+    design: Design,
+    *,
+    every: bool = False,
+    kinds: Sequence[str] | None = None,
+    budget: float | None = None,
 ) -> list[Outcome]:
     """Propose and check the repairs of an infeasible design, cheapest first.
 
@@ -381,6 +385,9 @@ def propose_repairs(
         every: check every repair; by default stop at the first that works (each
             one costs a robot check of the whole plan, ``scale`` a whole run).
         kinds: only these kinds of repair (default all of `KINDS`).
+        budget: seconds of wall time after which no further repair is started (the
+            one running finishes; the first applicable one is always checked); None:
+            no limit.
 
     Returns:
         The checked repairs in the order tried; empty when the plan is feasible,
@@ -412,7 +419,10 @@ def propose_repairs(
                 tries.append(partial(_scale, design, across - k))
     out: list[Outcome] = []
     failing = _failing(design.feasibility)
+    start = time.perf_counter()
     for attempt in tries:
+        if out and budget is not None and time.perf_counter() - start > budget:
+            break  # the first applicable repair is always checked
         outcome = attempt()
         if outcome is None:
             continue
