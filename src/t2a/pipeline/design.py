@@ -414,51 +414,6 @@ class Design:
         self._repair_outcomes, self._repaired_for = [], None
         return applied
 
-    def run_from_source(self, mesh: Mesh | None, *, progress: Progress | None = None) -> None:
-        """Run the pipeline from the normalize stage on ``mesh`` (as generated or loaded).
-
-        Raises:
-            T2AError: ``mesh`` is None (a design read from a run folder keeps only
-                its normalized mesh, not the source).
-            StageError: a stage failed.
-        """
-        if mesh is None:
-            raise T2AError(
-                "this design has no source mesh (a run folder keeps only the normalized "
-                "mesh); run it again from its prompt or mesh file to re-scale it"
-            )
-        self._run(mesh, progress or _quiet)
-
-    def take_over(self, other: Design) -> None:
-        """Use the stage results of ``other`` (the same prompt re-run, e.g. re-scaled)."""
-        for name in ("options", "mesh", "grid", "faces", "images", "history", "plan"):
-            setattr(self, name, getattr(other, name))
-        self.stability, self.feasibility = other.stability, other.feasibility
-        if hasattr(other, "scale"):
-            self.scale = other.scale
-        self.simulation = None
-        self.placement = (0.0, 0.0, 0.0)
-        self._checked = dict(other._checked)
-        if other.vlm_log.exists():
-            with self.vlm_log.open("ab") as log:
-                log.write(other.vlm_log.read_bytes())
-
-    def forget_checks(self) -> None:
-        """Drop every remembered plan and check (they stand where the structure was)."""
-        self._checked.clear()
-
-    def restore_repairs(self, summary: dict[str, Any]) -> None:
-        """Read ``repairs`` and ``placement`` back from a saved `summary`.
-
-        Raises:
-            ValueError: they are not what `summary` writes.
-        """
-        from t2a.pipeline.repair import Repair
-
-        self.repair_log = [Repair.model_validate(r) for r in summary.get("repairs", [])]
-        x, y, yaw = (float(v) for v in summary.get("placement", (0.0, 0.0, 0.0)))
-        self.placement = (x, y, yaw)
-
     # --- execution -----------------------------------------------------------------------
     def execute(self, name: str, *, check: bool = False, **options: Any) -> Any:
         """Run the checked plan with the executor called ``name``.

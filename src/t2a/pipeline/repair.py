@@ -218,7 +218,7 @@ def _place(design: Design) -> Outcome | None:
         d.placement = total
         d.plan, d.stability, d.feasibility = moved, stability, feasibility
         d.simulation = None
-        d.forget_checks()  # every cached plan stands at the old place
+        d._checked.clear()  # every cached plan stands at the old place
         d.remember_checks()
 
     return Outcome(repair, plan, apply)
@@ -352,7 +352,7 @@ def _scale(design: Design, cubes: int) -> Outcome | None:
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # the run's own warnings, again
-            trial.run_from_source(design.source_mesh)
+            trial._run(design.source_mesh, lambda stage, event: None)
     except T2AError:
         return None  # the smaller object cannot be made (too few cubes, no plan): not a repair
     feas = trial.feasibility
@@ -368,7 +368,31 @@ def _scale(design: Design, cubes: int) -> Outcome | None:
         seconds=time.perf_counter() - start,
     )
     assert design.plan is not None
-    return Outcome(repair, design.plan, lambda d: d.take_over(trial))
+    return Outcome(repair, design.plan, lambda d: _take_over(d, trial))
+
+
+def _take_over(design: Design, other: Design) -> None:
+    """Give ``design`` the stage results of ``other`` (the same prompt re-run, re-scaled)."""
+    for name in ("options", "mesh", "scale", "grid", "faces", "images", "history", "plan"):
+        setattr(design, name, getattr(other, name))
+    design.stability, design.feasibility = other.stability, other.feasibility
+    design.simulation = None
+    design.placement = (0.0, 0.0, 0.0)
+    design._checked = dict(other._checked)
+    if other.vlm_log.exists():
+        with design.vlm_log.open("ab") as log:
+            log.write(other.vlm_log.read_bytes())
+
+
+def restore_repairs(design: Design, summary: dict[str, Any]) -> None:
+    """Read ``repairs`` and ``placement`` back into ``design`` from a saved `Design.summary`.
+
+    Raises:
+        ValueError: they are not what `Design.summary` writes.
+    """
+    design.repair_log = [Repair.model_validate(r) for r in summary.get("repairs", [])]
+    x, y, yaw = (float(v) for v in summary.get("placement", (0.0, 0.0, 0.0)))
+    design.placement = (x, y, yaw)
 
 
 def propose_repairs(

@@ -241,6 +241,7 @@ def _read_design(cls: type[Design], folder: Path) -> Design:
     from t2a.assembly.export import load_plan
     from t2a.models.feasibility import FeasibilityReport
     from t2a.models.stability import StabilityReport
+    from t2a.pipeline.repair import restore_repairs
     from t2a.pipeline.scale import ScaleChoice
     from t2a.render.views import LabelViews
 
@@ -253,7 +254,7 @@ def _read_design(cls: type[Design], folder: Path) -> Design:
         design.faces = LabeledFaces.model_validate(data["faces"])
         design.history = t2a.History.from_dict(data["history"])
         design.timings = _timings(folder, data.get("timings", {}))
-        design.restore_repairs(data.get("summary", {}))
+        restore_repairs(design, data.get("summary", {}))
         design.mesh = mesh_from_glb((folder / "mesh.glb").read_bytes(), source="mesh.glb")
         design.plan = load_plan(folder / "plan.json")
         label_files = data.get("label_files", [])
