@@ -37,17 +37,20 @@ from t2a.robot.context import CheckContext
 from t2a.robot.frames import pose_to_matrix, table_turn
 from t2a.robot.grasps import Grasp, screen
 from t2a.robot.gripper import grasp_candidates, yaw_indices
+from t2a.robot.paths import Leg, transit
 from t2a.robot.pick_place import Attempt, attempt
 from t2a.robot.results import (
     MOTION_FAILS,
     NOT_TRIED,
     OUT_OF_REACH,
     STANDING_HIT,
+    StepFailure,
     at_every_angle,
     failed,
     failed_from,
 )
 from t2a.robot.screen import off_plate, reach_failure
+from t2a.robot.state import SceneState
 
 __all__ = ["check_component", "table_angles"]
 
@@ -129,7 +132,10 @@ def check_component(
             tried += 1
             result, q = attempt(ctx, Attempt(i, comp, picked, centred, table, angle), q_prev)
             if result.ok:
-                return result, q
+                stuck = _stranded(ctx, i, comp, picked, result.table_angle, q)
+                if stuck is None:
+                    return result, q
+                result = failed(i, comp, "retreat", stuck, reachable=True, tcp=ctx.tcp_at(q))
             outcomes[MOTION_FAILS] += 1
             rank = 2
         else:
@@ -150,6 +156,42 @@ def check_component(
             if found is not None:
                 return found
     return at_every_angle(best[2], best[1], outcomes), q_prev
+
+
+def _stranded(
+    ctx: CheckContext, i: int, comp: Component, picked: int, angle: float, q: np.ndarray
+) -> str | None:
+    """Why the arm cannot go on from joints ``q`` (rad) after placing component ``i``,
+    or None.
+
+    Only an arm that ends with its upper arm below the shoulder's horizontal
+    (shoulder lift, wrapped, in (0, pi) rad) is tested, by the transit back to the
+    cell's home joints with the component in place and the table at ``angle``
+    (rad): from such a fold the moves to the sources can sweep the arm through
+    the S1 stack or the plate, and the next components would all start there.
+    """
+    lift = math.remainder(float(q[1]), 2 * math.pi)
+    if not 0.0 < lift < math.pi:
+        return None
+    home = np.asarray(ctx.cell.home_q, float)
+    state = SceneState(placed=i + 1, stack_picked=picked + (comp.s == 1), table=angle)
+    try:
+        transit(
+            ctx,
+            state,
+            Leg("home", -1, False, angle),
+            q,
+            ctx.tcp_at(q),
+            home,
+            ctx.tcp_at(home),
+            ctx.tops[i + 1],
+        )
+    except StepFailure as f:
+        return (
+            f"the arm ends folded below the shoulder (shoulder lift {lift:.2f} rad) and "
+            f"cannot leave: {f.reason}"
+        )
+    return None
 
 
 def _grasp_search(
