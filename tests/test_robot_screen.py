@@ -179,3 +179,36 @@ def test_the_near_and_far_walls_of_a_tall_bin_are_reached_by_turning(step):
     else:
         assert not any(r.ok for r in results)
         assert all("of its 4 angles" in r.failure().reason for r in results)
+
+
+def _block_context():
+    plan = block_plan(1, 1, 1, top_panels=False)
+    cell = plan.cell
+    arm = URArm(cell.robot)
+    return plan, CheckContext(plan, cell, arm, motion_limits(arm.params), CheckSettings())
+
+
+@pytest.mark.parametrize("lift", [1.0, -4.5])  # below the horizontal, either way round
+def test_an_arm_folded_below_the_shoulder_that_cannot_get_home_is_stranded(monkeypatch, lift):
+    plan, ctx = _block_context()
+    calls = []
+
+    def blocked(*args):
+        calls.append(args)
+        raise component.StepFailure("home", "collision: forearm_link_0 hits S1 stack", np.eye(4))
+
+    monkeypatch.setattr(component, "transit", blocked)
+    q = np.asarray(ctx.cell.home_q, float).copy()
+    q[1] = lift
+    reason = component._stranded(ctx, 0, plan.components[0], 0, 0.0, q)
+    assert reason is not None and "folded below the shoulder" in reason
+    assert "forearm_link_0 hits S1 stack" in reason and len(calls) == 1
+
+
+@pytest.mark.parametrize("lift", [-math.pi / 2, -0.2, -math.pi + 0.2])
+def test_an_arm_above_the_shoulder_is_never_tested_for_the_way_home(monkeypatch, lift):
+    plan, ctx = _block_context()
+    monkeypatch.setattr(component, "transit", lambda *args: pytest.fail("tested"))
+    q = np.asarray(ctx.cell.home_q, float).copy()
+    q[1] = lift
+    assert component._stranded(ctx, 0, plan.components[0], 0, 0.0, q) is None
