@@ -92,6 +92,17 @@ def _p(
 
 _LEGS = "legs carry the load to the floor; they are structure, and a panel on them serves no use"
 
+#: The parts every open vessel has besides its walls and bottom: no panels by default.
+_VESSEL_EDGES = (
+    _p(
+        "inner wall",
+        "inner_walls",
+        False,
+        "the inner walls face the contents; the outer walls already close the vessel",
+    ),
+    _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+)
+
 #: Canonical part word -> the words and phrases (lower case, singular) that mean it.
 PART_WORDS: dict[str, tuple[str, ...]] = {
     "seat": ("seat", "seating", "seating surface", "sitting surface", "sitting area", "cushion"),
@@ -343,13 +354,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         (
             _p("wall", "outer_walls", True, "the walls keep the contents in", "side", "rim"),
             _p("bottom", "inner_bottom", False, "the bottom holds the contents", "base"),
-            _p(
-                "inner wall",
-                "inner_walls",
-                False,
-                "the inner walls face the contents; the outer walls already close the vessel",
-            ),
-            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+            *_VESSEL_EDGES,
         ),
         ("waste", "rubbish", "garbage", "litter"),
     ),
@@ -360,13 +365,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         (
             _p("wall", "outer_walls", True, "the walls hold the contents in", "side"),
             _p("bottom", "inner_bottom", True, "the bottom carries the contents", "base"),
-            _p(
-                "inner wall",
-                "inner_walls",
-                False,
-                "the inner walls face the contents; the outer walls already close the vessel",
-            ),
-            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+            *_VESSEL_EDGES,
         ),
         ("fruit", "salad", "soup", "serve"),
     ),
@@ -377,13 +376,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         (
             _p("wall", "outer_walls", True, "the walls hold the water in", "side"),
             _p("bottom", "inner_bottom", False, "the bottom closes the vessel", "base"),
-            _p(
-                "inner wall",
-                "inner_walls",
-                False,
-                "the inner walls face the contents; the outer walls already close the vessel",
-            ),
-            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+            *_VESSEL_EDGES,
         ),
         ("flower", "bouquet"),
     ),
@@ -410,13 +403,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
                 "the bottom carries the weight of the soil; it needs a closed surface",
                 "base",
             ),
-            _p(
-                "inner wall",
-                "inner_walls",
-                False,
-                "the inner walls face the contents; the outer walls already close the vessel",
-            ),
-            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+            *_VESSEL_EDGES,
         ),
         ("plant", "soil", "grow", "herb"),
     ),
@@ -428,13 +415,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             _p("wall", "outer_walls", True, "the walls keep the contents in", "side"),
             _p("bottom", "inner_bottom", True, "the bottom carries the contents", "base"),
             _p("lid", "lid", True, "a lid closes the box; it needs a closed surface", "top"),
-            _p(
-                "inner wall",
-                "inner_walls",
-                False,
-                "the inner walls face the contents; the outer walls already close the vessel",
-            ),
-            _p("rim", "rim", False, "the rim is the top edge of the walls", "top"),
+            *_VESSEL_EDGES,
         ),
         ("store", "storage", "toy", "keep thing"),
     ),
