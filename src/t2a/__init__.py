@@ -81,6 +81,8 @@ _LAZY: dict[str, str] = {
     "Violation": "t2a.assembly.verify",
     "check_stability": "t2a.assembly.stability",
     "StabilityReport": "t2a.models.stability",
+    "Load": "t2a.models.loads",
+    "LoadCase": "t2a.models.loads",
     "bill_of_materials": "t2a.assembly.bom",
     "BillOfMaterials": "t2a.assembly.bom",
     "render_assembly": "t2a.assembly.export",

@@ -30,11 +30,13 @@ they hold only by magnets, and are named whatever the margin.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from typing import Literal
 
 import numpy as np
 
 from t2a._lazy import deprecated_names
+from t2a.assembly.loads import as_cases, load_vector
 from t2a.assembly.stability_program import (
     Problem,
     Solution,
@@ -44,9 +46,11 @@ from t2a.assembly.stability_program import (
 )
 from t2a.errors import PlanError
 from t2a.models import AssemblyPlan
+from t2a.models.loads import Load, LoadCase
 from t2a.models.stability import (
     BuildStateCheck,
     ConnectionLoad,
+    LoadCaseCheck,
     Overhang,
     StabilityReport,
 )
@@ -55,6 +59,9 @@ __all__ = [
     "GRAVITY",
     "BuildStateCheck",
     "ConnectionLoad",
+    "Load",
+    "LoadCase",
+    "LoadCaseCheck",
     "Overhang",
     "StabilityReport",
     "check_stability",
@@ -64,13 +71,18 @@ __all__ = [
 GRAVITY = 9.81
 
 
-def _weakest(prob: Problem, sol: Solution, plan: AssemblyPlan) -> ConnectionLoad | None:
+def _connection_loads(prob: Problem, sol: Solution, plan: AssemblyPlan) -> list[ConnectionLoad]:
+    """Every magnet connection that works in ``sol``, the one limiting the margin first.
+
+    The limiting one is the connection with the largest dual value (how much
+    its capacity limits the margin); the rest follow by utilization.
+    """
     if sol.x is None:
-        return None
+        return []
     lib = plan.library
     magnet = prob.magnet[sol.conns]
     if not magnet.any():
-        return None
+        return []
     x = sol.x[magnet]
     conns = sol.conns[magnet]
     normal = x[:, 0]
@@ -79,26 +91,30 @@ def _weakest(prob: Problem, sol: Solution, plan: AssemblyPlan) -> ConnectionLoad
     shear = (np.abs(x[:, 3]) + np.abs(x[:, 4]) - friction) / lib.magnet_shear
     torsion = (np.abs(x[:, 5]) / prob.radius[conns] - friction) / lib.magnet_shear
     table = np.column_stack([tension, shear, torsion])
+    value = table.max(axis=1)
+    order = list(np.argsort(-value, kind="stable"))
     if sol.critical is not None and sol.critical[magnet].max(initial=0.0) > 1e-12:
-        # the connection whose capacity limits the margin most (largest dual value)
         best = int(np.argmax(sol.critical[magnet]))
-    else:
-        best = int(np.argmax(table.max(axis=1)))
-    value = float(table[best].max())
-    if value <= 1e-9:
-        return None
-    mode = ("tension", "shear", "torsion")[int(np.argmax(table[best]))]
-    j = int(conns[best])
-    a, b = int(prob.first[j]), int(prob.second[j])
+        order.remove(best)
+        order.insert(0, best)
     comps = plan.components
-    return ConnectionLoad(
-        first=a,
-        second=b,
-        voxels=(comps[a].voxel, comps[b].voxel),
-        kind="cube-panel" if prob.panel[j] else "cube-cube",
-        mode=mode,
-        utilization=value,
-    )
+    out = []
+    for i in order:
+        if value[i] <= 1e-9:
+            continue
+        j = int(conns[i])
+        a, b = int(prob.first[j]), int(prob.second[j])
+        out.append(
+            ConnectionLoad(
+                first=a,
+                second=b,
+                voxels=(comps[a].voxel, comps[b].voxel),
+                kind="cube-panel" if prob.panel[j] else "cube-cube",
+                mode=("tension", "shear", "torsion")[int(np.argmax(table[i]))],
+                utilization=float(value[i]),
+            )
+        )
+    return out
 
 
 def _checkpoints(plan: AssemblyPlan, sequence: str) -> list[tuple[int, int]]:
@@ -129,6 +145,7 @@ def check_stability(
     exact_limit: int = 600,
     method: Literal["highs-ipm", "highs-ds", "highs"] = "highs-ipm",
     time_limit: float | None = None,
+    loads: Iterable[Load | LoadCase] | None = None,
 ) -> StabilityReport:
     """Check that a plan's structure stands, and that it stands while it is built.
 
@@ -147,15 +164,21 @@ def check_stability(
             on these highly indeterminate programs), the dual simplex, or
             HiGHS's own choice.
         time_limit: seconds allowed per program (None: no limit).
+        loads: forces in use (`t2a.Load`, N and m in the build frame) the
+            finished structure must hold on top of gravity: loose loads form
+            one case named ``"loads"``, each `t2a.LoadCase` its own. A case's
+            margin is the factor on all its loads, gravity included.
 
     Returns:
         The report: stable or not, the margin (gravity factor withstood), the
         weakest magnet connection, overhangs held by magnets only, the checked
-        build states and the first unstable step.
+        build states and the first unstable step, and one `LoadCaseCheck`
+        per load case.
 
     Raises:
-        PlanError: a plan with no cube, a panel without its cube, or a program
-            that did not finish within ``time_limit``.
+        PlanError: a plan with no cube, a panel without its cube, a program
+            that did not finish within ``time_limit``, or a load no component
+            holds.
     """
     if method not in ("highs-ipm", "highs-ds", "highs"):
         raise PlanError(f"method must be 'highs-ipm', 'highs-ds' or 'highs', got {method!r}")
@@ -163,6 +186,8 @@ def check_stability(
         raise PlanError(f"sequence must be 'layers', 'steps' or 'none', got {sequence!r}")
     if not (plan.types == 0).any():
         raise PlanError("the plan has no cube; make it with t2a.plan_assembly")
+    cases = as_cases(loads)
+    rhs = [load_vector(plan, case.loads, gravity) for case in cases]  # errors before solving
     prob = build_program(plan, gravity)
     plate_layer = prob.plate_layer
     checks: list[BuildStateCheck] = []
@@ -173,13 +198,15 @@ def check_stability(
     n = len(plan.components)
     layers = [c.voxel[2] for c in plan.components]
 
-    def state(step: int, want_exact: bool = False) -> tuple[Solution, bool, float, bool]:
+    def state(
+        step: int, want_exact: bool = False, load: np.ndarray | None = None
+    ) -> tuple[Solution, bool, float, bool]:
         small = step + 1 <= exact_limit
-        sol = solve(prob, step, reduced=True, method=method, time_limit=time_limit)
+        sol = solve(prob, step, reduced=True, method=method, time_limit=time_limit, rhs=load)
         ok = sol.feasible and sol.utilization <= 1 + 1e-9
         exact = bool(prob.essential[prob.conn_step <= step].all())
         if not exact and small and (want_exact or not ok):
-            sol = solve(prob, step, method=method, time_limit=time_limit)
+            sol = solve(prob, step, method=method, time_limit=time_limit, rhs=load)
             ok = sol.feasible and sol.utilization <= 1 + 1e-9
             exact = True
         margin = 0.0 if not sol.feasible else _margin(sol.utilization)
@@ -211,7 +238,14 @@ def check_stability(
             last_good = step
     assert final is not None
     overhangs = find_overhangs(plan, plate_layer)
-    weakest = _weakest(prob, final, plan)
+    worked = _connection_loads(prob, final, plan)
+    weakest = worked[0] if worked else None
+    case_checks = []
+    for case, load in zip(cases, rhs, strict=True):
+        sol, ok, margin, exact = state(n - 1, want_exact=True, load=load)
+        case_checks.append(
+            _case_check(plan, case, _connection_loads(prob, sol, plan), sol, ok, margin, exact)
+        )
     stable = final.feasible and final.utilization <= 1 + 1e-9
     margin = 0.0 if not final.feasible else _margin(final.utilization)
     checks.sort(key=lambda c: c.step)
@@ -226,7 +260,59 @@ def check_stability(
         message=_message(
             plan, stable, final.feasible, margin, final_exact, weakest, overhangs, first_bad
         ),
+        load_cases=tuple(case_checks),
     )
+
+
+#: How many of the most used connections a load case lists.
+LISTED_CONNECTIONS = 24
+
+
+def _case_check(
+    plan: AssemblyPlan,
+    case: LoadCase,
+    worked: list[ConnectionLoad],
+    sol: Solution,
+    ok: bool,
+    margin: float,
+    exact: bool,
+) -> LoadCaseCheck:
+    weakest = worked[0] if worked else None
+    if not sol.feasible:
+        text = (
+            f"under {case.name} the structure has no equilibrium: "
+            f"it tips over whatever the magnets hold"
+        )
+    elif math.isinf(margin):
+        text = f"{case.name} is carried on compression and friction alone"
+    else:
+        word = "holds" if ok else "does not hold"
+        bound = "" if exact else "at least "
+        text = (
+            f"the structure {word} {case.name} "
+            f"(withstands {bound}{margin:.2f} × the loads and gravity)"
+        )
+    if weakest is not None:
+        text += f"; the weakest connection is {_connection_text(plan, weakest)}"
+    return LoadCaseCheck(
+        name=case.name,
+        loads=case.loads,
+        stable=ok,
+        margin=margin,
+        exact=exact,
+        weakest=weakest,
+        utilization=tuple(worked[:LISTED_CONNECTIONS]),
+        message=text,
+    )
+
+
+def _connection_text(plan: AssemblyPlan, load: ConnectionLoad) -> str:
+    if load.kind == "cube-panel":
+        face = plan.components[load.second].face
+        what = f"the panel on face {face} of voxel {load.voxels[0]}"
+    else:
+        what = f"the face between voxels {load.voxels[0]} and {load.voxels[1]}"
+    return f"{what} ({load.mode}, {load.utilization:.0%} of capacity)"
 
 
 def _margin(utilization: float) -> float:
@@ -256,15 +342,7 @@ def _message(
         bound = "" if exact else "at least "
         parts.append(f"the finished structure {word} (withstands {bound}{margin:.2f} × gravity)")
     if weakest is not None:
-        if weakest.kind == "cube-panel":
-            face = plan.components[weakest.second].face
-            what = f"the panel on face {face} of voxel {weakest.voxels[0]}"
-        else:
-            what = f"the face between voxels {weakest.voxels[0]} and {weakest.voxels[1]}"
-        parts.append(
-            f"the weakest connection is {what} ({weakest.mode}, "
-            f"{weakest.utilization:.0%} of capacity)"
-        )
+        parts.append(f"the weakest connection is {_connection_text(plan, weakest)}")
     if overhangs:
         count = sum(len(o.voxels) for o in overhangs)
         where = ", ".join(str(o.voxels[0]) for o in overhangs[:3])

@@ -276,8 +276,12 @@ def solve(
     reduced: bool = False,
     method: str = "highs-ipm",
     time_limit: float | None = None,
+    rhs: np.ndarray | None = None,
 ) -> Solution:
-    """The LP of the structure built up to ``step`` (inclusive)."""
+    """The LP of the structure built up to ``step`` (inclusive).
+
+    ``rhs`` replaces the gravity load (see `t2a.assembly.loads.load_vector`).
+    """
     keep = prob.conn_step <= step
     if reduced:
         keep &= prob.essential
@@ -298,7 +302,7 @@ def solve(
         A_ub=a_ub,
         b_ub=np.zeros(a_ub.shape[0]),
         A_eq=a_eq,
-        b_eq=prob.b_eq[body_rows],
+        b_eq=(prob.b_eq if rhs is None else rhs)[body_rows],
         bounds=bounds,
         method=method,
         options={} if time_limit is None else {"time_limit": float(time_limit)},

@@ -33,7 +33,14 @@ if TYPE_CHECKING:
         Step,
     )
     from t2a.models.images import Images
-    from t2a.models.stability import BuildStateCheck, ConnectionLoad, Overhang, StabilityReport
+    from t2a.models.loads import Load, LoadCase
+    from t2a.models.stability import (
+        BuildStateCheck,
+        ConnectionLoad,
+        LoadCaseCheck,
+        Overhang,
+        StabilityReport,
+    )
 
 #: The report models, loaded on first use: name -> module.
 _LAZY = {
@@ -41,6 +48,9 @@ _LAZY = {
     "ConnectionLoad": "t2a.models.stability",
     "Overhang": "t2a.models.stability",
     "StabilityReport": "t2a.models.stability",
+    "LoadCaseCheck": "t2a.models.stability",
+    "Load": "t2a.models.loads",
+    "LoadCase": "t2a.models.loads",
     "STEPS": "t2a.models.feasibility",
     "ComponentCheck": "t2a.models.feasibility",
     "FeasibilityReport": "t2a.models.feasibility",

@@ -12,8 +12,9 @@ from typing import Literal
 from pydantic import ConfigDict, Field
 
 from t2a.models.base import T2AModel
+from t2a.models.loads import Load
 
-__all__ = ["BuildStateCheck", "ConnectionLoad", "Overhang", "StabilityReport"]
+__all__ = ["BuildStateCheck", "ConnectionLoad", "LoadCaseCheck", "Overhang", "StabilityReport"]
 
 
 class ConnectionLoad(T2AModel):
@@ -52,6 +53,28 @@ class BuildStateCheck(T2AModel):
     exact: bool = Field(description="False: the margin is a lower bound (reduced program)")
 
 
+class LoadCaseCheck(T2AModel):
+    """What one load case does to the finished structure."""
+
+    model_config = ConfigDict(
+        frozen=True, extra="forbid", validate_default=True, ser_json_inf_nan="strings"
+    )
+
+    name: str
+    loads: tuple[Load, ...]
+    stable: bool = Field(description="the structure holds gravity and the loads (margin >= 1)")
+    margin: float = Field(
+        description="factor on every load, gravity included, the structure withstands "
+        "(inf: no magnet needed; 0: no equilibrium)"
+    )
+    exact: bool = Field(description="False: the margin is a lower bound")
+    weakest: ConnectionLoad | None = None
+    utilization: tuple[ConnectionLoad, ...] = Field(
+        default=(), description="the most used magnet connections, most used first"
+    )
+    message: str
+
+
 class StabilityReport(T2AModel):
     """The static check of a plan: the finished structure and its build states."""
 
@@ -77,3 +100,14 @@ class StabilityReport(T2AModel):
         default=None, description="first build step found unstable (the finished one included)"
     )
     message: str
+    load_cases: tuple[LoadCaseCheck, ...] = Field(
+        default=(), description="the finished structure under each load case, gravity included"
+    )
+    load_notes: tuple[str, ...] = Field(
+        default=(), description="how the load cases were chosen (parts with no known use)"
+    )
+
+    @property
+    def holds_loads(self) -> bool:
+        """Every load case holds (True when none was checked)."""
+        return all(case.stable for case in self.load_cases)
