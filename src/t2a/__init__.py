@@ -83,6 +83,8 @@ _LAZY: dict[str, str] = {
     "StabilityReport": "t2a.models.stability",
     "Load": "t2a.models.loads",
     "LoadCase": "t2a.models.loads",
+    "UseLoads": "t2a.pipeline.use_loads",
+    "use_loads": "t2a.pipeline.use_loads",
     "bill_of_materials": "t2a.assembly.bom",
     "BillOfMaterials": "t2a.assembly.bom",
     "render_assembly": "t2a.assembly.export",

@@ -37,13 +37,8 @@ import numpy as np
 
 from t2a._lazy import deprecated_names
 from t2a.assembly.loads import as_cases, load_vector
-from t2a.assembly.stability_program import (
-    Problem,
-    Solution,
-    build_program,
-    find_overhangs,
-    solve,
-)
+from t2a.assembly.stability_program import Problem, build_program, find_overhangs
+from t2a.assembly.stability_solve import Solution, solve
 from t2a.errors import PlanError
 from t2a.models import AssemblyPlan
 from t2a.models.loads import Load, LoadCase
@@ -93,8 +88,11 @@ def _connection_loads(prob: Problem, sol: Solution, plan: AssemblyPlan) -> list[
     table = np.column_stack([tension, shear, torsion])
     value = table.max(axis=1)
     order = list(np.argsort(-value, kind="stable"))
-    if sol.critical is not None and sol.critical[magnet].max(initial=0.0) > 1e-12:
-        best = int(np.argmax(sol.critical[magnet]))
+    share = None if sol.critical is None else sol.critical[magnet]
+    if share is not None and share.max(initial=0.0) > 1e-12:
+        # several connections often share the limit (symmetric structures): the
+        # largest share, and among equal shares the earliest connection
+        best = int(np.flatnonzero(share >= share.max() * (1 - 1e-6))[0])
         order.remove(best)
         order.insert(0, best)
     comps = plan.components
@@ -202,11 +200,12 @@ def check_stability(
         step: int, want_exact: bool = False, load: np.ndarray | None = None
     ) -> tuple[Solution, bool, float, bool]:
         small = step + 1 <= exact_limit
-        sol = solve(prob, step, reduced=True, method=method, time_limit=time_limit, rhs=load)
+        mu = plan.library.friction
+        sol = solve(prob, step, reduced=True, method=method, time_limit=time_limit, rhs=load, mu=mu)
         ok = sol.feasible and sol.utilization <= 1 + 1e-9
         exact = bool(prob.essential[prob.conn_step <= step].all())
         if not exact and small and (want_exact or not ok):
-            sol = solve(prob, step, method=method, time_limit=time_limit, rhs=load)
+            sol = solve(prob, step, method=method, time_limit=time_limit, rhs=load, mu=mu)
             ok = sol.feasible and sol.utilization <= 1 + 1e-9
             exact = True
         margin = 0.0 if not sol.feasible else _margin(sol.utilization)

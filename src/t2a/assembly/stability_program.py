@@ -4,27 +4,26 @@ Variables per connection (a contact square between two bodies, or a cube and the
 plate) are the net normal force, two corner-force imbalances, two shears and a
 torsion; each body's six equilibrium rows are equalities, each capacity an
 inequality scaled by the utilization ``u`` the program minimises. `build_program`
-assembles the whole structure's program with `scipy.sparse`; `solve` selects the
-bodies and connections placed by a build step (rows and columns) and solves it
-with scipy's HiGHS. The physics is described in `t2a.assembly.stability`.
+assembles the whole structure's program with `scipy.sparse`, once;
+`t2a.assembly.stability_solve.solve` selects the bodies and connections placed
+by a build step (rows and columns) and solves it. The physics is described in
+`t2a.assembly.stability`.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from scipy import ndimage, sparse
-from scipy.optimize import linprog
 
 from t2a.assembly.components import panel_matrix
 from t2a.errors import PlanError
 from t2a.models import DIRECTIONS, NORMALS, AssemblyPlan
 from t2a.models.stability import Overhang
 
-__all__ = ["Problem", "Solution", "build_program", "connections", "find_overhangs", "solve"]
+__all__ = ["Problem", "build_program", "connections", "essential_connections", "find_overhangs"]
 
 _STEP = NORMALS.astype(np.int64)
 #: Per connection: net normal force N (compression positive), the corner-force
@@ -33,6 +32,20 @@ _STEP = NORMALS.astype(np.int64)
 #: |Pa| <= N + F and |Pb| <= N + F.
 _NVAR = 6
 _TORSION_ARM = 0.383  # mean distance from the centre of a square, in sides
+#: The same connection as ten parts that each only have a bound: four corner
+#: forces (pull at most F/4 each; the plate only pushes), shear +a, -a, +b, -b
+#: and torsion +, - (each >= 0). Row i gives variable i of the six above.
+PARTS = np.array(
+    [
+        [1, 1, 1, 1, 0, 0, 0, 0, 0, 0],  # N
+        [1, 1, -1, -1, 0, 0, 0, 0, 0, 0],  # Pa
+        [1, -1, 1, -1, 0, 0, 0, 0, 0, 0],  # Pb
+        [0, 0, 0, 0, 1, -1, 0, 0, 0, 0],  # Sa
+        [0, 0, 0, 0, 0, 0, 1, -1, 0, 0],  # Sb
+        [0, 0, 0, 0, 0, 0, 0, 0, 1, -1],  # T
+    ],
+    dtype=float,
+)
 
 
 @dataclass
@@ -40,6 +53,7 @@ class Problem:
     """The full LP; sub-problems select bodies and connections placed by a step."""
 
     a_eq: sparse.csr_matrix  # (6 bodies, vars)
+    a_eq_parts: sparse.csr_matrix  # (6 bodies, 10 per connection): see `PARTS`
     b_eq: np.ndarray
     a_ub: sparse.csr_matrix  # (rows, vars)
     row_conn: np.ndarray  # connection of each inequality row
@@ -53,6 +67,11 @@ class Problem:
     panel: np.ndarray  # bool: the connection holds a panel
     n_bodies: int
     plate_layer: int
+    capacity: np.ndarray  # per inequality row: the magnet capacity at full use (N, N·m)
+    centres: np.ndarray  # (bodies, 3) centre of each body, m
+    mid: np.ndarray  # (connections, 3) centre of each contact square, m
+    frame: np.ndarray  # (connections, 3, 3) rows: normal (first to second), ea, eb
+    half: np.ndarray  # (connections, 2) half sides of the contact square along ea, eb, m
 
 
 def connections(plan: AssemblyPlan) -> tuple[np.ndarray, ...]:
@@ -166,6 +185,7 @@ def build_program(plan: AssemblyPlan, gravity: float) -> Problem:
         (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
         shape=(6 * n, n_var + 1),
     )
+    a_eq_parts = (a_eq[:, :n_var] @ sparse.kron(sparse.identity(nc), PARTS)).tocsr()
     mass = np.where(plan.types == 0, lib.cube_mass, lib.panel_mass)
     b_eq = np.zeros(6 * n)
     b_eq[2::6] = mass * gravity
@@ -219,6 +239,7 @@ def build_program(plan: AssemblyPlan, gravity: float) -> Problem:
     lower[~magnet, 0] = 0.0  # the plate only pushes
     return Problem(
         a_eq=a_eq,
+        a_eq_parts=a_eq_parts,
         b_eq=b_eq,
         a_ub=a_ub,
         row_conn=np.concatenate(r_conn),
@@ -232,16 +253,12 @@ def build_program(plan: AssemblyPlan, gravity: float) -> Problem:
         panel=holds_panel,
         n_bodies=n,
         plate_layer=int(kp[0]),
+        capacity=-a_ub[:, n_var].toarray().ravel(),
+        centres=centres,
+        mid=mid,
+        frame=np.stack([normal, ea, eb], axis=1),
+        half=np.column_stack([ha, hb]),
     )
-
-
-@dataclass
-class Solution:
-    feasible: bool
-    utilization: float
-    x: np.ndarray | None
-    conns: np.ndarray
-    critical: np.ndarray | None = None  # per connection: how much it limits u (duals)
 
 
 def essential_connections(
@@ -267,68 +284,6 @@ def essential_connections(
     side = (first >= 0) & ~holds_panel & (dirs != 4)
     touches = hanging[np.maximum(first, 0)] | hanging[second]
     return ~side | touches
-
-
-def solve(
-    prob: Problem,
-    step: int,
-    *,
-    reduced: bool = False,
-    method: str = "highs-ipm",
-    time_limit: float | None = None,
-    rhs: np.ndarray | None = None,
-) -> Solution:
-    """The LP of the structure built up to ``step`` (inclusive).
-
-    ``rhs`` replaces the gravity load (see `t2a.assembly.loads.load_vector`).
-    """
-    keep = prob.conn_step <= step
-    if reduced:
-        keep &= prob.essential
-    conns = np.flatnonzero(keep)
-    n_var = len(prob.first) * _NVAR
-    var_cols = (conns[:, None] * _NVAR + np.arange(_NVAR)).ravel()
-    cols = np.concatenate([var_cols, [n_var]])
-    body_rows = np.arange(6 * (step + 1))
-    a_eq = prob.a_eq[body_rows][:, cols]
-    rows = np.flatnonzero(keep[prob.row_conn])
-    a_ub = prob.a_ub[rows][:, cols]
-    lower = np.concatenate([prob.lower[var_cols], [0.0]])
-    bounds = np.column_stack([lower, np.full(len(cols), np.inf)])
-    c = np.zeros(len(cols))
-    c[-1] = 1.0
-    res = linprog(
-        c,
-        A_ub=a_ub,
-        b_ub=np.zeros(a_ub.shape[0]),
-        A_eq=a_eq,
-        b_eq=(prob.b_eq if rhs is None else rhs)[body_rows],
-        bounds=bounds,
-        method=method,
-        options={} if time_limit is None else {"time_limit": float(time_limit)},
-    )
-    if res.status == 2:
-        return Solution(False, math.inf, None, conns)
-    critical = None
-    if res.status == 1:
-        raise PlanError(
-            f"the stability program of {step + 1} components did not finish within "
-            f"{time_limit} s; raise time_limit, check fewer states (sequence='none') "
-            f"or plan on a coarser grid"
-        )
-    if res.status != 0:
-        raise PlanError(
-            f"the stability program did not solve ({res.message}); "
-            f"report this plan with its plan.json"
-        )
-    marginals = getattr(getattr(res, "ineqlin", None), "marginals", None)
-    if marginals is not None:
-        full = np.bincount(
-            prob.row_conn[rows], weights=np.abs(marginals), minlength=len(prob.first)
-        )
-        critical = full[conns]
-    x = res.x[:-1].reshape(-1, _NVAR)
-    return Solution(True, max(float(res.x[-1]), 0.0), x, conns, critical)
 
 
 def find_overhangs(plan: AssemblyPlan, plate_layer: int) -> tuple[Overhang, ...]:

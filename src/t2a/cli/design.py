@@ -155,6 +155,16 @@ def add_parser(sub: Any) -> None:
     run.add_argument("--units", help="units of --mesh if not its own (m, cm, mm, inch)")
     run.add_argument("--no-check", action="store_true", help="skip the robot check")
     run.add_argument(
+        "--loads",
+        default="use",
+        metavar="none|use|FILE",
+        help="loads the finished structure must hold besides its weight: 'use' (default: "
+        "by the function of its parts: a sitter on a seat, things on a table top or shelf "
+        "boards, a vessel's contents), 'none', or a JSON file: a list of loads "
+        '({"force": [0, 0, -500], "at": [0, 0, 0.5]} or {"force": [...], "labels": [2]}; '
+        'N, m, build frame) or {"cases": [{"name": ..., "loads": [...]}]}',
+    )
+    run.add_argument(
         "--repair",
         action="store_true",
         help="when the robot cannot build the plan, apply the first repair that makes it "
@@ -209,9 +219,22 @@ def _report(design: Any, folder: Path, as_json: bool) -> None:
     print(f"  panels on labels {list(a.labels)} ({', '.join(a.parts) or 'no parts'}) by {a.method}")
     if design.stability is not None:
         print(f"  stability: {design.stability.message}")
+        for case in design.stability.load_cases:
+            print(f"  load case: {case.message}")
+        for note in design.stability.load_notes:
+            print(f"  loads: {note}")
     if design.feasibility is not None:
         print(f"  robot: {design.feasibility.summary().splitlines()[0]}")
     print(f"  run folder: {folder} (open report.html)")
+
+
+def _loads(value: str) -> Any:
+    """``--loads``: 'use' or 'none' as they are, else the load cases of the file it names."""
+    if value in ("use", "none"):
+        return value
+    from t2a.pipeline.use_loads import read_loads
+
+    return read_loads(Path(value))  # before any stage runs: a bad file writes nothing
 
 
 def _try_repairs(design: Any, apply: bool, quiet: bool) -> Any:
@@ -278,6 +301,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         "assigner": args.assigner,
         "cubes": args.cubes,
         "check_robot": not args.no_check,
+        "loads": _loads(args.loads),
     }
     for key in ("renderer", "vlm", "model", "pitch", "height", "up", "units"):
         if getattr(args, key) is not None:

@@ -9,6 +9,8 @@
 - `fit_cell` (`t2a.pipeline.scale`): the build size that fits the cell, recorded
   as a `ScaleChoice` (``design.scale``).
 - `write_program` and `simulate_design`: ``program.script`` and ``simulation.json``.
+- `UseLoads` and ``t2a.use_loads`` (module `t2a.pipeline.use_loads`): the loads of
+  the object in use, by the function of its parts; ``DesignOptions.loads`` chooses.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ if TYPE_CHECKING:
     from t2a.pipeline.runstate import RunState, run_state
     from t2a.pipeline.scale import ScaleChoice, fit_cell
     from t2a.pipeline.simulate import simulate_design
+    from t2a.pipeline.use_loads import UseLoads
 
 __all__ = [
     "STAGES",
@@ -33,6 +36,7 @@ __all__ = [
     "DesignOptions",
     "RunState",
     "ScaleChoice",
+    "UseLoads",
     "fit_cell",
     "load_design",
     "render_report",
@@ -56,6 +60,7 @@ __getattr__, __dir__ = lazy_exports(
         "run_state": "t2a.pipeline.runstate",
         "save_design": "t2a.pipeline.runfolder",
         "simulate_design": "t2a.pipeline.simulate",
+        "UseLoads": "t2a.pipeline.use_loads",
         "write_program": "t2a.pipeline.program",
     },
 )

@@ -64,7 +64,9 @@ class Design:
         images: shaded view and labeled views (`t2a.reason.context.Images`).
         history: the assignment revisions (`t2a.History`).
         plan: the `AssemblyPlan` of the current assignment.
-        stability: the static check of the plan.
+        stability: the static check of the plan: its weight, and the load cases
+            ``options.loads`` names (by default the loads of its use,
+            `t2a.pipeline.use_loads`).
         feasibility: the robot check of the plan (None when not run).
         simulation: the measurements of the last simulation of this plan
             (`t2a.pipeline.simulate.simulate_design`), or None.
@@ -250,7 +252,9 @@ class Design:
                     self.grid, self.faces, self.assignment, cell=opts.cell, library=opts.library
                 )
         with self._stage("stability", progress):
-            self.stability = t2a.check_stability(self.plan)
+            from t2a.pipeline.use_loads import check_design
+
+            self.stability = check_design(self)
         self.feasibility = None
         if opts.check_robot:
             self._check(progress)
@@ -335,6 +339,8 @@ class Design:
             out["panels"] = int((self.plan.types == 1).sum())
         if self.stability is not None:
             out["stable"] = bool(self.stability.stable)
+            out["holds_loads"] = bool(self.stability.holds_loads)
+            out["load_cases"] = {c.name: bool(c.stable) for c in self.stability.load_cases}
         out["feasible"] = self.feasible
         if self.repair_log:
             out["repairs"] = [r.model_dump(mode="json") for r in self.repair_log]

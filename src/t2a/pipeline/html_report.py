@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import base64
 import html
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from t2a._files import write_atomic
 
 if TYPE_CHECKING:
+    from t2a.models.stability import LoadCaseCheck
     from t2a.pipeline.runstate import RunState
 
 __all__ = ["data_uri", "render_report", "write_report"]
@@ -127,7 +129,57 @@ def _stability_section(state: RunState) -> str:
             + _e("; ".join(str(o.model_dump(mode="json")) for o in s.overhangs[:10]))
             + "</p>"
         )
+    if s.load_cases:
+        rows = [
+            (
+                case.name,
+                "; ".join(load.describe() for load in case.loads) or "-",
+                _margin_text(case.margin, case.exact),
+                "holds" if case.stable else "does not hold",
+            )
+            for case in s.load_cases
+        ]
+        lines.append("<h3>Load cases</h3>")
+        lines.append(_table(rows, ("case", "loads", "margin (× loads and gravity)", "")))
+        lines.extend(_load_case(state, case) for case in s.load_cases)
+    if s.load_notes:
+        lines.append("<ul>" + "".join(f"<li>{_e(n)}</li>" for n in s.load_notes) + "</ul>")
     return "".join(lines)
+
+
+def _margin_text(margin: float, exact: bool) -> str:
+    """A load case's margin as the page shows it (inf and 0 spelled out)."""
+    if math.isinf(margin):
+        return "unbounded (compression and friction alone)"
+    if margin == 0:
+        return "0 (no equilibrium)"
+    return ("at least " if not exact else "") + f"{margin:.2f}"
+
+
+def _load_case(state: RunState, case: LoadCaseCheck) -> str:
+    """One load case: its verdict and message, and its most used connections as a picture."""
+    from t2a.assembly.utilization_picture import render_utilization
+
+    out = [
+        f"<h4>{_e(case.name)}</h4>"
+        f"<p>{_verdict(case.stable, 'holds', 'does not hold')}: {_e(case.message)}</p>"
+    ]
+    if case.utilization:
+        caption = (
+            f"{case.name}: its {len(case.utilization)} most used magnet connections, "
+            "coloured by the share of their capacity in use"
+        )
+        png = render_utilization(
+            state.plan,
+            case.utilization,
+            size=640,
+            title=f"{case.name}: margin {_margin_text(case.margin, case.exact)}",
+        )
+        out.append(
+            f"<div class='pics'><figure><img src='{data_uri(png)}' alt='{_e(caption)}'>"
+            f"<figcaption>{_e(caption)}</figcaption></figure></div>"
+        )
+    return "".join(out)
 
 
 def _robot_section(state: RunState) -> str:

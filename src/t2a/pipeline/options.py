@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from t2a._text import label_text
+from t2a.errors import T2AError
 from t2a.models import Cell, ComponentLibrary
 from t2a.models.base import T2AModel
+from t2a.models.loads import LoadCase
+from t2a.pipeline.use_loads import UseLoads
 
 __all__ = ["DEFAULT_CUBES", "DesignOptions"]
 
@@ -63,6 +67,30 @@ class DesignOptions(T2AModel):
     library: ComponentLibrary = Field(default_factory=ComponentLibrary)
     cell: Cell = Field(default_factory=Cell)
     check_robot: bool = Field(default=True, description="run the robot feasibility check")
+    loads: Literal["use", "none"] | tuple[LoadCase, ...] = Field(
+        default="use",
+        description="loads the finished structure must hold besides its weight: 'use' (by "
+        "the function of its parts, `use_loads`), 'none' (gravity only), the load cases "
+        "(t2a.Load and t2a.LoadCase values, N and m in the build frame) or a JSON file of them",
+    )
+    use_loads: UseLoads = Field(
+        default_factory=UseLoads, description="the forces and density of loads='use'"
+    )
+
+    @field_validator("loads", mode="before")
+    @classmethod
+    def _load_cases(cls, value: Any) -> Any:
+        """A file name or a list of loads and cases, as the load cases (`read_loads`)."""
+        from t2a.pipeline.use_loads import as_load_cases, read_loads
+
+        if isinstance(value, Path) or (isinstance(value, str) and value not in ("use", "none")):
+            try:
+                return read_loads(value)
+            except T2AError as exc:
+                raise ValueError(str(exc)) from None
+        if isinstance(value, (list, tuple)):
+            return as_load_cases(value)
+        return value
 
     @field_validator("mesh_file")
     @classmethod

@@ -175,8 +175,11 @@ def _revision(design: Design, labels: set[int], parts: tuple[str, ...], text: st
 
 
 def _set_revision(design: Design, revision: Assignment, result: tuple[Any, Any, Any]) -> None:
+    from t2a.pipeline.use_loads import check_design
+
     design.history.push(revision)
-    design.plan, design.stability, design.feasibility = result
+    design.plan, _, design.feasibility = result
+    design.stability = check_design(design)  # the search weighed gravity only; now the loads
     design.simulation = None
     design.remember_checks()
 
