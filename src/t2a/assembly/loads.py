@@ -66,10 +66,12 @@ def load_vector(plan: AssemblyPlan, loads: Sequence[Load], gravity: float) -> np
     """
     out = gravity_vector(plan, gravity)
     centres = plan.coordinates[:, :3]
+    boxes = component_boxes(plan) if any(load.at is not None for load in loads) else None
     for load in loads:
         force = np.asarray(load.force, float)
         if load.at is not None:
-            bodies = np.array([_holder(plan, np.asarray(load.at, float), load)])
+            assert boxes is not None
+            bodies = np.array([_holder(plan, np.asarray(load.at, float), load, boxes)])
             points = np.asarray([load.at], float)
         else:
             bodies = _panels_of(plan, load)
@@ -81,8 +83,13 @@ def load_vector(plan: AssemblyPlan, loads: Sequence[Load], gravity: float) -> np
     return out
 
 
-def _holder(plan: AssemblyPlan, point: np.ndarray, load: Load) -> int:
-    lo, hi, is_panel = component_boxes(plan)
+def _holder(
+    plan: AssemblyPlan,
+    point: np.ndarray,
+    load: Load,
+    boxes: tuple[np.ndarray, np.ndarray, np.ndarray],
+) -> int:
+    lo, hi, is_panel = boxes
     gap = np.linalg.norm(np.maximum(lo - point, 0) + np.maximum(point - hi, 0), axis=1)
     near = np.flatnonzero(gap <= POINT_TOLERANCE)
     if len(near) == 0:

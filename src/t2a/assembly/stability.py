@@ -30,15 +30,17 @@ they hold only by magnets, and are named whatever the margin.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import Literal
 
 import numpy as np
 
 from t2a._lazy import deprecated_names
+from t2a.assembly.load_advice import with_advice
 from t2a.assembly.loads import as_cases, load_vector
 from t2a.assembly.stability_program import Problem, build_program, find_overhangs
-from t2a.assembly.stability_solve import Solution, solve
+from t2a.assembly.stability_solve import Solution, utilization_by_mode
+from t2a.assembly.stability_states import StateResult, States
 from t2a.errors import PlanError
 from t2a.models import AssemblyPlan
 from t2a.models.loads import Load, LoadCase
@@ -74,25 +76,21 @@ def _connection_loads(prob: Problem, sol: Solution, plan: AssemblyPlan) -> list[
     """
     if sol.x is None:
         return []
-    lib = plan.library
     magnet = prob.magnet[sol.conns]
     if not magnet.any():
         return []
-    x = sol.x[magnet]
     conns = sol.conns[magnet]
-    normal = x[:, 0]
-    friction = lib.friction * normal
-    tension = (np.maximum(np.abs(x[:, 1]), np.abs(x[:, 2])) - normal) / lib.magnet_force
-    shear = (np.abs(x[:, 3]) + np.abs(x[:, 4]) - friction) / lib.magnet_shear
-    torsion = (np.abs(x[:, 5]) / prob.radius[conns] - friction) / lib.magnet_shear
-    table = np.column_stack([tension, shear, torsion])
+    table = utilization_by_mode(sol.x[magnet], prob, conns, plan.library.friction)
     value = table.max(axis=1)
     order = list(np.argsort(-value, kind="stable"))
-    share = None if sol.critical is None else sol.critical[magnet]
-    if share is not None and share.max(initial=0.0) > 1e-12:
+    by_mode = None if sol.critical is None else sol.critical[magnet]
+    share = None if by_mode is None else by_mode.sum(axis=1)
+    modes = np.argmax(table, axis=1)
+    if share is not None and by_mode is not None and share.max(initial=0.0) > 1e-12:
         # several connections often share the limit (symmetric structures): the
         # largest share, and among equal shares the earliest connection
         best = int(np.flatnonzero(share >= share.max() * (1 - 1e-6))[0])
+        modes[best] = int(np.argmax(by_mode[best]))  # the capacity that limits it
         order.remove(best)
         order.insert(0, best)
     comps = plan.components
@@ -108,7 +106,7 @@ def _connection_loads(prob: Problem, sol: Solution, plan: AssemblyPlan) -> list[
                 second=b,
                 voxels=(comps[a].voxel, comps[b].voxel),
                 kind="cube-panel" if prob.panel[j] else "cube-cube",
-                mode=("tension", "shear", "torsion")[int(np.argmax(table[i]))],
+                mode=("tension", "shear", "torsion")[int(modes[i])],
                 utilization=float(value[i]),
             )
         )
@@ -144,28 +142,34 @@ def check_stability(
     method: Literal["highs-ipm", "highs-ds", "highs"] = "highs-ipm",
     time_limit: float | None = None,
     loads: Iterable[Load | LoadCase] | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> StabilityReport:
     """Check that a plan's structure stands, and that it stands while it is built.
 
     Args:
         plan: the plan (masses, magnets and friction come from its library).
         sequence: which build states to check besides the finished one:
-            ``"layers"`` (default) after each layer, refining the first unstable
-            layer down to the step; ``"steps"`` after every step; ``"none"``.
+            ``"layers"`` (default) after each layer up to the first unstable
+            one, refined down to the step; ``"steps"`` after every step;
+            ``"none"``. The finished structure is always checked.
         gravity: m/s².
-        exact_limit: up to this many components, a state found unstable by the
-            reduced program (see `essential_connections`) and the finished structure are
-            solved over every connection, for the exact margin; above it the
-            reduced program's margin (a lower bound) is reported.
-        method: the HiGHS solver `scipy.optimize.linprog` uses: its interior
-            point method (default; several times faster than the dual simplex
-            on these highly indeterminate programs), the dual simplex, or
+        exact_limit: up to this many components the finished structure is
+            solved over every connection, for its exact margin; above it, when
+            the reduced program (see `essential_connections`) proves it stable,
+            that margin (a lower bound) is reported. A state the reduced
+            program cannot prove stable is always solved over every
+            connection, so stable or not is exact at any size.
+        method: the HiGHS solver: its interior point method (default; HiPO
+            when highspy-extras is installed, else IPX), the dual simplex, or
             HiGHS's own choice.
         time_limit: seconds allowed per program (None: no limit).
         loads: forces in use (`t2a.Load`, N and m in the build frame) the
             finished structure must hold on top of gravity: loose loads form
             one case named ``"loads"``, each `t2a.LoadCase` its own. A case's
             margin is the factor on all its loads, gravity included.
+        progress: called with ``(states done, states to check)`` as the
+            build states are checked (not for the refining of the first
+            unstable layer, nor the load cases).
 
     Returns:
         The report: stable or not, the margin (gravity factor withstood), the
@@ -187,66 +191,67 @@ def check_stability(
     cases = as_cases(loads)
     rhs = [load_vector(plan, case.loads, gravity) for case in cases]  # errors before solving
     prob = build_program(plan, gravity)
-    plate_layer = prob.plate_layer
-    checks: list[BuildStateCheck] = []
-    first_bad: int | None = None
-    last_good = -1
-    final: Solution | None = None
-    final_exact = True
     n = len(plan.components)
     layers = [c.voxel[2] for c in plan.components]
+    states = States(prob, plan, method, time_limit, exact_limit)
+    points = _checkpoints(plan, sequence)
+    done = 0
 
-    def state(
-        step: int, want_exact: bool = False, load: np.ndarray | None = None
-    ) -> tuple[Solution, bool, float, bool]:
-        small = step + 1 <= exact_limit
-        mu = plan.library.friction
-        sol = solve(prob, step, reduced=True, method=method, time_limit=time_limit, rhs=load, mu=mu)
-        ok = sol.feasible and sol.utilization <= 1 + 1e-9
-        exact = bool(prob.essential[prob.conn_step <= step].all())
-        if not exact and small and (want_exact or not ok):
-            sol = solve(prob, step, method=method, time_limit=time_limit, rhs=load, mu=mu)
-            ok = sol.feasible and sol.utilization <= 1 + 1e-9
-            exact = True
-        margin = 0.0 if not sol.feasible else _margin(sol.utilization)
-        return sol, ok, margin, exact
+    def tick() -> None:
+        nonlocal done
+        done += 1
+        if progress is not None:
+            progress(done, len(points))
 
-    for step, layer in _checkpoints(plan, sequence):
-        sol, ok, margin, exact = state(step, want_exact=step == n - 1)
+    results = states.in_order([step for step, _ in points[:-1]], tick, stop=sequence == "layers")
+    final = states.check(n - 1)
+    if progress is not None:
+        progress(len(points), len(points))
+    if len(results) == len(points) - 1:
+        results.append(final)
+    checks = [
+        BuildStateCheck(step=step, layer=layer, stable=r.stable, margin=r.margin, exact=r.exact)
+        for (step, layer), r in zip(points, results, strict=False)
+    ]
+    if checks[-1].step != n - 1:
         checks.append(
-            BuildStateCheck(step=step, layer=layer, stable=ok, margin=margin, exact=exact)
+            BuildStateCheck(
+                step=n - 1,
+                layer=points[-1][1],
+                stable=final.stable,
+                margin=final.margin,
+                exact=final.exact,
+            )
         )
-        if step == n - 1:
-            final, final_exact = sol, exact
-        if not ok and first_bad is None:
-            lo, hi = last_good, step  # lo stable (or nothing built), hi unstable
-            while hi - lo > 1 and sequence == "layers":
-                mid = (lo + hi) // 2
-                _, ok_mid, m_mid, x_mid = state(mid)
-                checks.append(
-                    BuildStateCheck(
-                        step=mid, layer=int(layers[mid]), stable=ok_mid, margin=m_mid, exact=x_mid
-                    )
+    first_bad: int | None = None
+    bad = [i for i, r in enumerate(results) if not r.stable]
+    if bad:
+        i = bad[0]
+        lo = points[i - 1][0] if i else -1  # stable (or nothing built)
+        hi = points[i][0]
+        while hi - lo > 1 and sequence == "layers":
+            mid = (lo + hi) // 2
+            r = states.check(mid)
+            checks.append(
+                BuildStateCheck(
+                    step=mid,
+                    layer=int(layers[mid]),
+                    stable=r.stable,
+                    margin=r.margin,
+                    exact=r.exact,
                 )
-                if ok_mid:
-                    lo = mid
-                else:
-                    hi = mid
-            first_bad = hi
-        if ok:
-            last_good = step
-    assert final is not None
-    overhangs = find_overhangs(plan, plate_layer)
-    worked = _connection_loads(prob, final, plan)
+            )
+            lo, hi = (mid, hi) if r.stable else (lo, mid)
+        first_bad = hi
+    overhangs = find_overhangs(plan, prob.plate_layer)
+    worked = _connection_loads(prob, final.solution, plan)
     weakest = worked[0] if worked else None
+    stable, margin, final_exact = final.stable, final.margin, final.exact
     case_checks = []
     for case, load in zip(cases, rhs, strict=True):
-        sol, ok, margin, exact = state(n - 1, want_exact=True, load=load)
-        case_checks.append(
-            _case_check(plan, case, _connection_loads(prob, sol, plan), sol, ok, margin, exact)
-        )
-    stable = final.feasible and final.utilization <= 1 + 1e-9
-    margin = 0.0 if not final.feasible else _margin(final.utilization)
+        r = states.check(n - 1, load=load)
+        check = _case_check(plan, case, _connection_loads(prob, r.solution, plan), r)
+        case_checks.append(with_advice(plan, check, gravity_margin=margin, gravity=gravity))
     checks.sort(key=lambda c: c.step)
     return StabilityReport(
         stable=stable,
@@ -257,7 +262,14 @@ def check_stability(
         checks=tuple(checks),
         first_unstable_step=first_bad,
         message=_message(
-            plan, stable, final.feasible, margin, final_exact, weakest, overhangs, first_bad
+            plan,
+            stable,
+            final.solution.feasible,
+            margin,
+            final_exact,
+            weakest,
+            overhangs,
+            first_bad,
         ),
         load_cases=tuple(case_checks),
     )
@@ -268,19 +280,14 @@ LISTED_CONNECTIONS = 24
 
 
 def _case_check(
-    plan: AssemblyPlan,
-    case: LoadCase,
-    worked: list[ConnectionLoad],
-    sol: Solution,
-    ok: bool,
-    margin: float,
-    exact: bool,
+    plan: AssemblyPlan, case: LoadCase, worked: list[ConnectionLoad], state: StateResult
 ) -> LoadCaseCheck:
     weakest = worked[0] if worked else None
-    if not sol.feasible:
+    ok, margin, exact = state.stable, state.margin, state.exact
+    if not state.solution.feasible:
         text = (
             f"under {case.name} the structure has no equilibrium: "
-            f"it tips over whatever the magnets hold"
+            f"it tips over or slides whatever the magnets hold"
         )
     elif math.isinf(margin):
         text = f"{case.name} is carried on compression and friction alone"
@@ -314,10 +321,6 @@ def _connection_text(plan: AssemblyPlan, load: ConnectionLoad) -> str:
     return f"{what} ({load.mode}, {load.utilization:.0%} of capacity)"
 
 
-def _margin(utilization: float) -> float:
-    return math.inf if utilization <= 1e-12 else 1.0 / utilization
-
-
 def _message(
     plan: AssemblyPlan,
     stable: bool,
@@ -332,7 +335,7 @@ def _message(
     if not feasible:
         parts.append(
             "the finished structure has no static equilibrium: whatever the magnets hold, "
-            "it tips over its footprint on the plate"
+            "it tips over its footprint or slides on the plate"
         )
     elif math.isinf(margin):
         parts.append("the finished structure stands on compression and friction alone")

@@ -18,9 +18,13 @@ sparse. The margin is ``min(λ, every pruned connection's limit)``.
 
 from __future__ import annotations
 
+import ctypes
 import math
+import os
+import sys
 from dataclasses import dataclass
 from importlib import metadata
+from typing import Any
 
 import numpy as np
 from scipy import sparse
@@ -28,7 +32,7 @@ from scipy import sparse
 from t2a.assembly.stability_program import PARTS, Problem
 from t2a.errors import PlanError
 
-__all__ = ["LAMBDA_CAP", "Solution", "components_of", "solve"]
+__all__ = ["LAMBDA_CAP", "Solution", "components_of", "solve", "utilization_by_mode"]
 
 #: Load factors above this are taken as "no magnet needed" once a program
 #: with no magnet capacity confirms it (see `solve`).
@@ -46,7 +50,9 @@ class Solution:
     utilization: float
     x: np.ndarray | None  # (len(conns), 6): N, Pa, Pb, Sa, Sb, T under the actual loads
     conns: np.ndarray
-    critical: np.ndarray | None = None  # per connection: its share of the margin (duals)
+    #: (len(conns), 3) per connection its share of the margin (duals) through its
+    #: tension, shear and torsion capacities
+    critical: np.ndarray | None = None
 
 
 def components_of(wrench: np.ndarray, prob: Problem, conns: np.ndarray) -> np.ndarray:
@@ -70,24 +76,25 @@ def components_of(wrench: np.ndarray, prob: Problem, conns: np.ndarray) -> np.nd
     )
 
 
-def _utilization(x: np.ndarray, prob: Problem, conns: np.ndarray, mu: float) -> np.ndarray:
-    """Per connection the utilization its forces need (plate: 0, or inf when they cannot)."""
+def utilization_by_mode(x: np.ndarray, prob: Problem, conns: np.ndarray, mu: float) -> np.ndarray:
+    """(k, 3) share of each connection's tension, shear and torsion capacity its forces use.
+
+    ``x`` is (k, 6): N, Pa, Pb, Sa, Sb, T. On the plate (no magnet) a share is
+    0 when friction and compression carry the forces, inf when they cannot.
+    """
     n, pa, pb, sa, sb, t = x.T
-    r = prob.radius[conns]
-    rows = prob.capacity[_rows(prob, conns)]
     demand = np.column_stack(
         [
             np.maximum(np.abs(pa), np.abs(pb)) - n,
             np.abs(sa) + np.abs(sb) - mu * n,
-            np.abs(t) - mu * r * n,
+            np.abs(t) - mu * prob.radius[conns] * n,
         ]
     )
-    cap = rows[:, [0, 4, 8]]
+    cap = prob.capacity[_rows(prob, conns)][:, [0, 4, 8]]
     scale = np.abs(n)[:, None] * np.array([1.0, mu, mu]) + 1e-12
     with np.errstate(divide="ignore", invalid="ignore"):
-        need = np.where(cap > 0, demand / np.where(cap > 0, cap, 1.0), 0.0)
-        need = np.where((cap <= 0) & (demand > _PLATE_TOL * scale), np.inf, need)
-    return np.maximum(need.max(axis=1), 0.0)
+        share = np.where(cap > 0, demand / np.where(cap > 0, cap, 1.0), 0.0)
+    return np.where((cap <= 0) & (demand > _PLATE_TOL * scale), np.inf, share)
 
 
 def _rows(prob: Problem, conns: np.ndarray) -> np.ndarray:
@@ -154,6 +161,30 @@ def _prune(
     return conns, load, np.zeros(0, int), np.zeros((0, 6)), gone
 
 
+def _new_highs() -> Any:
+    """A silent ``highspy.Highs`` (the first one a process makes prints a banner to stdout)."""
+    import highspy
+
+    global _BANNER_DONE
+    if _BANNER_DONE:
+        return highspy.Highs()
+    sys.stdout.flush()
+    saved, quiet = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+    os.dup2(quiet, 1)
+    try:
+        h = highspy.Highs()
+        ctypes.CDLL(None).fflush(None)
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+        os.close(quiet)
+    _BANNER_DONE = True
+    return h
+
+
+_BANNER_DONE = False
+
+
 def _hipo_available() -> bool:
     try:
         return metadata.version("highspy-extras") == metadata.version("highspy")
@@ -169,6 +200,7 @@ def _lp(
     method: str,
     time_limit: float | None,
     mu: float,
+    threads: int,
     magnets: bool = True,
 ) -> tuple[float, np.ndarray, np.ndarray]:
     """Max load factor λ of the bodies and connections left.
@@ -238,7 +270,7 @@ def _lp(
     lp.a_matrix_.start_ = a.indptr
     lp.a_matrix_.index_ = a.indices
     lp.a_matrix_.value_ = a.data
-    h = highspy.Highs()
+    h = _new_highs()
     h.setOptionValue("output_flag", False)
     if method == "highs-ipm":
         if _hipo_available():
@@ -253,6 +285,8 @@ def _lp(
         h.setOptionValue("simplex_strategy", 1)
     if time_limit is not None:
         h.setOptionValue("time_limit", float(time_limit))
+    if threads:
+        h.setOptionValue("threads", int(threads))
     h.passModel(lp)
     h.run()
     status = h.getModelStatus()
@@ -272,7 +306,7 @@ def _lp(
     parts = values[:nv].reshape(nc, 10)
     row_share = np.abs(np.asarray(sol.row_dual)[n_eq : n_eq + 2 * nc]) * cap
     col_share = np.abs(np.asarray(sol.col_dual)[:nv].reshape(nc, 10)[:, :4]) * corner_pull[:, None]
-    share = row_share.reshape(nc, 2).sum(axis=1) + col_share.sum(axis=1)
+    share = np.column_stack([col_share.sum(axis=1), row_share.reshape(nc, 2)])
     return float(values[nv]), parts @ PARTS.T, share
 
 
@@ -285,6 +319,7 @@ def solve(
     time_limit: float | None = None,
     rhs: np.ndarray | None = None,
     mu: float,
+    threads: int = 0,
 ) -> Solution:
     """The program of the structure built up to ``step`` (inclusive).
 
@@ -298,6 +333,7 @@ def solve(
         time_limit: seconds for the program (None: no limit).
         rhs: (6 n,) loads (see `t2a.assembly.loads.load_vector`); None: gravity.
         mu: the friction coefficient.
+        threads: threads HiGHS may use (0: its own choice).
     """
     keep = prob.conn_step <= step
     if reduced:
@@ -307,18 +343,20 @@ def solve(
     load_in = prob.b_eq if rhs is None else rhs
     left, load, pruned, wrench, gone = _prune(prob, conns, load_in, n_bodies)
     x = np.zeros((len(conns), _NVAR))
-    critical = np.zeros(len(conns))
+    critical = np.zeros((len(conns), 3))
     where = {int(c): i for i, c in enumerate(conns)}
     pos_pruned = np.array([where[int(c)] for c in pruned], dtype=int)
     pos_left = np.array([where[int(c)] for c in left], dtype=int)
     u_pruned = 0.0
     if len(pruned):
         x[pos_pruned] = components_of(wrench, prob, pruned)
-        need = _utilization(x[pos_pruned], prob, pruned, mu)
+        by_mode = utilization_by_mode(x[pos_pruned], prob, pruned, mu)
+        need = np.maximum(by_mode.max(axis=1), 0.0)
         if np.isinf(need).any():
             return Solution(False, math.inf, None, conns)
         u_pruned = float(need.max(initial=0.0))
-        critical[pos_pruned] = np.where(need >= u_pruned * (1 - 1e-12), need, 0.0)
+        limiting = np.flatnonzero(need >= u_pruned * (1 - 1e-12))
+        critical[pos_pruned[limiting], np.argmax(by_mode[limiting], axis=1)] = need[limiting]
     bodies = np.flatnonzero(
         np.bincount(
             np.concatenate([prob.first[left][prob.first[left] >= 0], prob.second[left]]),
@@ -333,12 +371,14 @@ def solve(
         return Solution(False, math.inf, None, conns)
     u_left = 0.0
     if len(left) and loaded[bodies].any():
-        lam, x_lam, share = _lp(prob, left, bodies, load, method, time_limit, mu)
+        lam, x_lam, share = _lp(prob, left, bodies, load, method, time_limit, mu, threads)
         if lam <= 1e-9:
             return Solution(False, math.inf, None, conns)
         if lam >= LAMBDA_CAP * (1 - 1e-6):
             # no magnet may be needed at all: a program without magnet capacity decides
-            free, _, _ = _lp(prob, left, bodies, load, method, time_limit, mu, magnets=False)
+            free, _, _ = _lp(
+                prob, left, bodies, load, method, time_limit, mu, threads, magnets=False
+            )
             u_left = 0.0 if free > 0 else 1.0 / lam
         else:
             u_left = 1.0 / lam

@@ -59,7 +59,7 @@ class Load(T2AModel):
 
     def describe(self) -> str:
         """One line: the force and where it acts."""
-        fx, fy, fz = self.force
+        fx, fy, fz = (v + 0.0 for v in self.force)  # no "-0"
         where = (
             "at ({:.2f}, {:.2f}, {:.2f}) m".format(*self.at)
             if self.at is not None

@@ -1,0 +1,119 @@
+"""Checking build states: the reduced program first, every connection when it must.
+
+A build state is the structure after some step. `States.check` solves its
+reduced program (`t2a.assembly.stability_program.essential_connections`),
+whose margin is a lower bound; when that cannot prove the state stable, or
+when the exact margin of a small finished structure is asked for, the program
+over every connection decides. So stable or not is exact at any size.
+`States.in_order` checks the states of a build in order, a few at once
+(one per core: the solver releases Python's lock while it works), and stops at
+the first that falls, if asked.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import dataclass
+
+import numpy as np
+
+from t2a.assembly.stability_program import Problem
+from t2a.assembly.stability_solve import Solution, solve
+from t2a.models import AssemblyPlan
+
+__all__ = ["StateResult", "States", "margin_of"]
+
+
+def margin_of(utilization: float) -> float:
+    """The load factor withstood at ``utilization`` (inf when no magnet works)."""
+    return math.inf if utilization <= 1e-12 else 1.0 / utilization
+
+
+@dataclass
+class StateResult:
+    """One build state: its solution, whether it stands, its margin and whether that is exact."""
+
+    solution: Solution
+    stable: bool
+    margin: float
+    exact: bool
+
+
+class States:
+    """The build states of one plan's program."""
+
+    def __init__(
+        self,
+        prob: Problem,
+        plan: AssemblyPlan,
+        method: str,
+        time_limit: float | None,
+        exact_limit: int,
+    ) -> None:
+        self.prob = prob
+        self.mu = plan.library.friction
+        self.last = len(plan.components) - 1
+        self.method = method
+        self.time_limit = time_limit
+        self.exact_limit = exact_limit
+        self.threads = 0  # HiGHS's own choice; 1 while states run side by side
+
+    def _solve(self, step: int, reduced: bool, load: np.ndarray | None) -> Solution:
+        return solve(
+            self.prob,
+            step,
+            reduced=reduced,
+            method=self.method,
+            time_limit=self.time_limit,
+            rhs=load,
+            mu=self.mu,
+            threads=self.threads,
+        )
+
+    def check(self, step: int, load: np.ndarray | None = None) -> StateResult:
+        """The state after ``step``, under gravity or the loads ``load`` (see `solve`)."""
+        prob = self.prob
+        sol = self._solve(step, True, load)
+        ok = sol.feasible and sol.utilization <= 1 + 1e-9
+        exact = bool(prob.essential[prob.conn_step <= step].all())
+        want_exact = step == self.last and step + 1 <= self.exact_limit
+        if not exact and (want_exact or not ok):
+            sol = self._solve(step, False, load)
+            ok = sol.feasible and sol.utilization <= 1 + 1e-9
+            exact = True
+        margin = margin_of(sol.utilization) if sol.feasible else 0.0
+        return StateResult(sol, ok, margin, exact)
+
+    def in_order(
+        self, steps: Sequence[int], done: Callable[[], None] | None = None, *, stop: bool = True
+    ) -> list[StateResult]:
+        """Check ``steps`` in order, a batch side by side (one per core).
+
+        With ``stop``, the states after the first unstable one are not checked
+        (the build falls there). ``done`` is called as each state is checked.
+        """
+        workers = min(len(steps), os.cpu_count() or 1)
+        out: list[StateResult] = []
+        if not steps:
+            return out
+        if workers > 1:
+            self.threads = 1
+        try:
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                for start in range(0, len(steps), workers):
+                    batch = steps[start : start + workers]
+                    futures = [pool.submit(self.check, step) for step in batch]
+                    for future in as_completed(futures):
+                        future.result()
+                        if done is not None:
+                            done()
+                    out.extend(f.result() for f in futures)
+                    if stop and not all(r.stable for r in out):
+                        break
+        finally:
+            self.threads = 0
+        bad = next((i for i, r in enumerate(out) if not r.stable), None)
+        return out if bad is None or not stop else out[: bad + 1]
