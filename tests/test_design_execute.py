@@ -114,7 +114,8 @@ def test_execute_runs_the_check_when_asked_and_returns_the_report(tmp_path):
 def test_the_report_is_rendered_from_the_state_alone(unchecked):
     state = run_state(unchecked)
     page = render_report(state)  # no folder: nothing is read back
-    assert page.count("data:image/png;base64,") == 2 + len(state.images.labels)
+    pictured = sum(1 for case in state.stability.load_cases if case.utilization)
+    assert page.count("data:image/png;base64,") == 2 + len(state.images.labels) + pictured
     assert "Bill of materials" in page and str(state.bom.cubes) in page
     assert "The robot check was not run" in page and "Simulation" not in page
     assert "program.script" not in state.files()

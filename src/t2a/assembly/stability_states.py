@@ -24,7 +24,23 @@ from t2a.assembly.stability_program import Problem
 from t2a.assembly.stability_solve import Solution, solve
 from t2a.models import AssemblyPlan
 
-__all__ = ["StateResult", "States", "margin_of"]
+__all__ = ["LONG_CHECK", "StateResult", "States", "long_check", "margin_of"]
+
+
+#: A check of more components than this is announced as long (`long_check`).
+LONG_CHECK = 1500
+
+
+def long_check(plan: AssemblyPlan) -> str:
+    """Why the stability check of ``plan`` will take a while, or "" when it will not."""
+    n = len(plan.components)
+    if n <= LONG_CHECK:
+        return ""
+    layers = len({c.voxel[2] for c in plan.components})
+    return (
+        f"{n} components in {layers} layers: the stability check solves a program of "
+        f"thousands of contacts for each layer and may take a minute or more"
+    )
 
 
 def margin_of(utilization: float) -> float:

@@ -33,6 +33,19 @@ class _Progress:
         from t2a.pipeline.design import STAGES
 
         n = STAGES.index(stage) + 1 if stage in STAGES else 0
+        if event.startswith("long: "):
+            self._clear()
+            print(f"t2a: {stage} will be long: {event[6:]}", file=sys.stderr, flush=True)
+            return
+        if "/" in event:  # k of n parts of a long stage
+            done, total = event.split("/")
+            if self.tty:
+                bar = "#" * n + "." * (len(STAGES) - n)
+                line = f"\r[{bar}] {stage}: {done} of {total} build states checked..."
+                print(line.ljust(60), end="", file=sys.stderr, flush=True)
+            elif done == total or int(done) % max(1, int(total) // 4) == 0:
+                print(f"t2a: {stage}: {done} of {total} build states checked", file=sys.stderr)
+            return
         if event == "start":
             self.start = time.perf_counter()
             if self.tty:
@@ -43,10 +56,14 @@ class _Progress:
         if not self.tty:
             print(f"t2a: [{n}/{len(STAGES)}] {stage} {took:.2f} s", file=sys.stderr)
 
+    def _clear(self) -> None:
+        if self.tty:
+            print("\r".ljust(61) + "\r", end="", file=sys.stderr, flush=True)
+
     def finish(self) -> None:
         """Clear the progress bar, so that what follows starts on a clean line."""
-        if self.tty and not self.quiet:
-            print("\r".ljust(61) + "\r", end="", file=sys.stderr, flush=True)
+        if not self.quiet:
+            self._clear()
 
 
 def _slug(text: str) -> str:

@@ -16,6 +16,7 @@ import shutil
 import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -112,7 +113,8 @@ class Design:
 
         Args:
             prompt: what to build ("make me a chair").
-            progress: called with ``(stage, "start" | "done")`` around each stage.
+            progress: called with ``(stage, "start" | "done")`` around each stage,
+                and ``(stage, "k/n")`` as a long stage gets on (see docs/pipeline.md).
             **options: `DesignOptions` fields (generator, seed, assigner, vlm,
                 model, pitch, cubes, height, cell, library, ...).
 
@@ -254,7 +256,7 @@ class Design:
         with self._stage("stability", progress):
             from t2a.pipeline.use_loads import check_design
 
-            self.stability = check_design(self)
+            self.stability = check_design(self, progress=partial(progress, "stability"))
         self.feasibility = None
         if opts.check_robot:
             self._check(progress)

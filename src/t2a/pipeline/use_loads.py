@@ -34,7 +34,7 @@ from __future__ import annotations
 import json
 import math
 import warnings
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -160,14 +160,27 @@ def design_loads(design: Design) -> tuple[tuple[LoadCase, ...], tuple[str, ...]]
     )
 
 
-def check_design(design: Design) -> StabilityReport:
+def check_design(design: Design, progress: Callable[[str], None] | None = None) -> StabilityReport:
     """`t2a.check_stability` of the design's plan under gravity and `design_loads`, with
-    the notes on the loads in ``load_notes``."""
+    the notes on the loads in ``load_notes``.
+
+    ``progress`` gets ``"k/n"`` as build states are checked, and first, when
+    the check will be long, ``"long: <why>"``.
+    """
     from t2a.assembly.stability import check_stability
+    from t2a.assembly.stability_states import long_check
 
     cases, notes = design_loads(design)
     assert design.plan is not None
-    report = check_stability(design.plan, loads=cases)
+    if progress is not None:
+        why = long_check(design.plan)
+        if why:
+            progress(f"long: {why}")
+    report = check_stability(
+        design.plan,
+        loads=cases,
+        progress=None if progress is None else lambda k, n: progress(f"{k}/{n}"),
+    )
     return report.model_copy(update={"load_notes": notes})
 
 
