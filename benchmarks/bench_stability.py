@@ -16,7 +16,9 @@ utilization column, every layer), side by side in one process, and prints:
   the two agree on stable or not;
 - on plans up to 600 components, the finished margin of both programs over
   every connection (``exact_limit`` above the size), their relative
-  difference and whether they name the same weakest connection;
+  difference, whether they name the same weakest connection and, when not,
+  whether the peer's works at the limit in t2a's optimum too (several
+  connections share the limit in symmetric structures);
 - the growth of t2a's time with the component count (slope of log time
   against log components: 1 is linear).
 
@@ -86,6 +88,24 @@ def weakest_of(report) -> tuple | None:
     return None if w is None else (frozenset(w.voxels), w.mode)
 
 
+def binds_in_ours(plan: t2a.AssemblyPlan, weakest) -> bool:
+    """Whether the peer's weakest connection works at the limit in t2a's optimum too.
+
+    Where several connections share the limit (symmetric structures) each
+    program names one of them; this says the peer's is one of t2a's.
+    """
+    from t2a.assembly.stability_program import build_program
+    from t2a.assembly.stability_solve import solve, utilization_by_mode
+
+    prob = build_program(plan, 9.81)
+    sol = solve(prob, len(plan.components) - 1, mu=plan.library.friction)
+    pair = {weakest.first, weakest.second}
+    j = next(i for i, c in enumerate(sol.conns) if {prob.first[c], prob.second[c]} == pair)
+    x = sol.x[[j]]
+    used = float(utilization_by_mode(x, prob, sol.conns[[j]], plan.library.friction).max())
+    return used >= sol.utilization * (1 - 1e-6)
+
+
 def run(cases, peer_limit: int) -> list[dict]:
     rows = []
     for name, plan in cases:
@@ -114,7 +134,9 @@ def run(cases, peer_limit: int) -> list[dict]:
             old = peer_check_stability(plan, sequence="none", exact_limit=10**9)
             both_inf = math.isinf(full.margin) and math.isinf(old.margin)
             rel = 0.0 if both_inf else abs(full.margin - old.margin) / max(old.margin, 1e-300)
-            row.update(exact_rel_diff=rel, same_weakest=weakest_of(full) == weakest_of(old))
+            same = weakest_of(full) == weakest_of(old)
+            tied = same or (old.weakest is not None and binds_in_ours(plan, old.weakest))
+            row.update(exact_rel_diff=rel, same_weakest=same, peer_weakest_binds=tied)
         rows.append(row)
         print(_line(row), flush=True)
     return rows
@@ -131,7 +153,10 @@ def _line(row: dict) -> str:
     if "peer_margin" in row:
         parts.append(f"peer {row['peer_margin']:.4g}{'' if row['peer_exact'] else ' (bound)'}")
     if "exact_rel_diff" in row:
-        parts.append(f"exact diff {row['exact_rel_diff']:.1e} same weakest {row['same_weakest']}")
+        parts.append(
+            f"exact diff {row['exact_rel_diff']:.1e} same weakest {row['same_weakest']}"
+            f" (peer's binds here too: {row['peer_weakest_binds']})"
+        )
     return "  ".join(parts)
 
 

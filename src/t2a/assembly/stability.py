@@ -231,7 +231,7 @@ def check_stability(
         hi = points[i][0]
         while hi - lo > 1 and sequence == "layers":
             mid = (lo + hi) // 2
-            r = states.check(mid)
+            r = states.check(mid, near_failure=True)
             checks.append(
                 BuildStateCheck(
                     step=mid,

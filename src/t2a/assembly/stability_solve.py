@@ -18,10 +18,12 @@ sparse. The margin is ``min(λ, every pruned connection's limit)``.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import math
 import os
 import sys
+import threading
 from dataclasses import dataclass
 from importlib import metadata
 from typing import Any
@@ -166,23 +168,29 @@ def _new_highs() -> Any:
     import highspy
 
     global _BANNER_DONE
-    if _BANNER_DONE:
-        return highspy.Highs()
-    sys.stdout.flush()
-    saved, quiet = os.dup(1), os.open(os.devnull, os.O_WRONLY)
-    os.dup2(quiet, 1)
-    try:
-        h = highspy.Highs()
-        ctypes.CDLL(None).fflush(None)
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
-        os.close(quiet)
-    _BANNER_DONE = True
-    return h
+    with _BANNER_LOCK:  # states are solved in threads: one redirect at a time
+        if _BANNER_DONE:
+            return highspy.Highs()
+        _BANNER_DONE = True
+        try:
+            sys.stdout.flush()
+            saved, quiet = os.dup(1), os.open(os.devnull, os.O_WRONLY)
+        except (OSError, ValueError):  # no file descriptor 1 (a GUI process): let it print
+            return highspy.Highs()
+        os.dup2(quiet, 1)
+        try:
+            h = highspy.Highs()
+            with contextlib.suppress(OSError, TypeError, AttributeError):
+                ctypes.CDLL(None).fflush(None)  # C's buffer, before stdout comes back
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+            os.close(quiet)
+        return h
 
 
 _BANNER_DONE = False
+_BANNER_LOCK = threading.Lock()
 
 
 def _hipo_available() -> bool:

@@ -89,17 +89,27 @@ class States:
             threads=self.threads,
         )
 
-    def check(self, step: int, load: np.ndarray | None = None) -> StateResult:
-        """The state after ``step``, under gravity or the loads ``load`` (see `solve`)."""
+    def check(
+        self, step: int, load: np.ndarray | None = None, *, near_failure: bool = False
+    ) -> StateResult:
+        """The state after ``step``, under gravity or the loads ``load`` (see `solve`).
+
+        ``near_failure`` (a state between a stable and an unstable one) goes
+        straight to the program over every connection, which will decide it.
+        """
         prob = self.prob
-        sol = self._solve(step, True, load)
-        ok = sol.feasible and sol.utilization <= 1 + 1e-9
         exact = bool(prob.essential[prob.conn_step <= step].all())
+        if near_failure and not exact:
+            sol, ok = None, False
+        else:
+            sol = self._solve(step, True, load)
+            ok = sol.feasible and sol.utilization <= 1 + 1e-9
         want_exact = step == self.last and step + 1 <= self.exact_limit
         if not exact and (want_exact or not ok):
             sol = self._solve(step, False, load)
             ok = sol.feasible and sol.utilization <= 1 + 1e-9
             exact = True
+        assert sol is not None
         margin = margin_of(sol.utilization) if sol.feasible else 0.0
         return StateResult(sol, ok, margin, exact)
 
