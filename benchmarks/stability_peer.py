@@ -1,7 +1,9 @@
 """The peer: `t2a.check_stability` as it was before issue 16 (scipy linprog, one dense u column).
 
-Frozen here so `bench_stability.py` runs it side by side with today's check.
-Original docstring follows.
+Frozen here so `bench_stability.py` runs it side by side with today's check:
+its solve and its loop over the build states. The program itself
+(`t2a.assembly.stability_program.build_program`, which still holds the
+utilization form) and the report's wording are t2a's. Original docstring:
 
 The linear program behind `t2a.check_stability`: built once, solved per build state.
 
@@ -18,158 +20,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
-from scipy import sparse
 from scipy.optimize import linprog
 
-from t2a.assembly.stability_program import connections, essential_connections, find_overhangs
+from t2a.assembly.stability import _checkpoints, _message
+from t2a.assembly.stability_program import Problem, build_program, find_overhangs
 from t2a.errors import PlanError
-from t2a.models import NORMALS, AssemblyPlan
+from t2a.models import AssemblyPlan
 from t2a.models.stability import (
     BuildStateCheck,
     ConnectionLoad,
-    Overhang,
     StabilityReport,
 )
 
-_STEP = NORMALS.astype(np.int64)
-#: Per connection: net normal force N (compression positive), the corner-force
-#: imbalances Pa, Pb (moments over the half sides), shears Sa, Sb, torsion T.
-#: Four corners that each pull with at most F/4 hold exactly when
-#: |Pa| <= N + F and |Pb| <= N + F.
 _NVAR = 6
-_TORSION_ARM = 0.383  # mean distance from the centre of a square, in sides
-
-
-@dataclass
-class Problem:
-    """The full LP; sub-problems select bodies and connections placed by a step."""
-
-    a_eq: sparse.csr_matrix  # (6 bodies, vars)
-    b_eq: np.ndarray
-    a_ub: sparse.csr_matrix  # (rows, vars)
-    row_conn: np.ndarray  # connection of each inequality row
-    lower: np.ndarray  # variable lower bounds (without u)
-    conn_step: np.ndarray  # step at which each connection exists
-    essential: np.ndarray  # kept in the reduced program (see `essential_connections`)
-    first: np.ndarray  # body index of A (-1 plate)
-    second: np.ndarray
-    magnet: np.ndarray  # bool per connection
-    radius: np.ndarray  # torsion arm per connection
-    panel: np.ndarray  # bool: the connection holds a panel
-    n_bodies: int
-    plate_layer: int
-
-
-def build_program(plan: AssemblyPlan, gravity: float) -> Problem:
-    lib = plan.library
-    n = len(plan.components)
-    centres = plan.coordinates[:, :3]
-    first, second, dirs, mid, ha, hb, holds_panel, kp = connections(plan)
-    nc = len(first)
-    axis = dirs // 2
-    normal = NORMALS[dirs]  # from first to second
-    ea = np.eye(3)[(axis + 1) % 3]
-    eb = np.eye(3)[(axis + 2) % 3]
-    # force (3), point (3) and pure moment (3) of each of the 6 variables
-    force = np.zeros((nc, _NVAR, 3))
-    force[:, 0] = normal
-    force[:, 3] = ea
-    force[:, 4] = eb
-    point = np.broadcast_to(mid[:, None, :], (nc, _NVAR, 3))
-    pure_moment = np.zeros((nc, _NVAR, 3))
-    pure_moment[:, 1] = ha[:, None] * np.cross(ea, normal)
-    pure_moment[:, 2] = hb[:, None] * np.cross(eb, normal)
-    pure_moment[:, 5] = normal
-    rows, cols, vals = [], [], []
-    var = np.arange(nc * _NVAR).reshape(nc, _NVAR)
-    for body, sign in ((second, 1.0), (first, -1.0)):
-        real = body >= 0
-        b = body[real]
-        f = sign * force[real]
-        moment = np.cross(point[real] - centres[b][:, None, :], f) + sign * pure_moment[real]
-        wrench = np.concatenate([f, moment], axis=2)  # (k, 7, 6)
-        r = 6 * b[:, None, None] + np.arange(6)[None, None, :]
-        c = np.broadcast_to(var[real][:, :, None], wrench.shape)
-        r = np.broadcast_to(r, wrench.shape)
-        keep = np.abs(wrench) > 1e-15
-        rows.append(r[keep])
-        cols.append(c[keep])
-        vals.append(wrench[keep])
-    n_var = nc * _NVAR
-    a_eq = sparse.csr_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-        shape=(6 * n, n_var + 1),
-    )
-    mass = np.where(plan.types == 0, lib.cube_mass, lib.panel_mass)
-    b_eq = np.zeros(6 * n)
-    b_eq[2::6] = mass * gravity
-    # inequalities
-    mu, fm, fs = lib.friction, lib.magnet_force, lib.magnet_shear
-    magnet = first >= 0
-    radius = _TORSION_ARM * (ha + hb)
-    u = n_var
-    r_rows, r_cols, r_vals, r_conn = [], [], [], []
-    row = 0
-
-    def add(conn: np.ndarray, entries: list[tuple[np.ndarray, Any]]) -> None:
-        nonlocal row
-        k = len(conn)
-        ids = row + np.arange(k)
-        for col, val in entries:
-            r_rows.append(ids)
-            r_cols.append(col)
-            r_vals.append(np.broadcast_to(val, (k,)).astype(float))
-        r_conn.append(conn)
-        row += k
-
-    all_idx = np.arange(nc)
-    for j in (1, 2):  # corner forces: |Pa|, |Pb| <= N + Fm u (plate: <= N)
-        for sign in (1.0, -1.0):
-            add(
-                all_idx,
-                [
-                    (var[:, j], sign),
-                    (var[:, 0], -1.0),
-                    (np.full(nc, u), np.where(magnet, -fm, 0.0)),
-                ],
-            )
-    for sa, sb in ((1, 1), (1, -1), (-1, 1), (-1, -1)):  # shear diamond
-        entries: list[tuple[np.ndarray, Any]] = [
-            (var[:, 3], float(sa)),
-            (var[:, 4], float(sb)),
-            (var[:, 0], -mu),
-        ]
-        entries.append((np.full(nc, u), np.where(magnet, -fs, 0.0)))
-        add(all_idx, entries)
-    for sign in (1.0, -1.0):  # torsion
-        entries = [(var[:, 5], sign), (var[:, 0], -mu * radius)]
-        entries.append((np.full(nc, u), np.where(magnet, -fs * radius, 0.0)))
-        add(all_idx, entries)
-    a_ub = sparse.csr_matrix(
-        (np.concatenate(r_vals), (np.concatenate(r_rows), np.concatenate(r_cols))),
-        shape=(row, n_var + 1),
-    )
-    lower = np.full((nc, _NVAR), -np.inf)
-    lower[~magnet, 0] = 0.0  # the plate only pushes
-    return Problem(
-        a_eq=a_eq,
-        b_eq=b_eq,
-        a_ub=a_ub,
-        row_conn=np.concatenate(r_conn),
-        lower=lower.ravel(),
-        conn_step=np.maximum(first, second),
-        essential=essential_connections(plan, first, second, dirs, holds_panel, int(kp[0])),
-        first=first,
-        second=second,
-        magnet=magnet,
-        radius=radius,
-        panel=holds_panel,
-        n_bodies=n,
-        plate_layer=int(kp[0]),
-    )
 
 
 @dataclass
@@ -277,26 +143,6 @@ def _weakest(prob: Problem, sol: Solution, plan: AssemblyPlan) -> ConnectionLoad
         mode=mode,
         utilization=value,
     )
-
-
-def _checkpoints(plan: AssemblyPlan, sequence: str) -> list[tuple[int, int]]:
-    """(step, layer) after which the build state is checked."""
-    n = len(plan.components)
-    layers = np.array([c.voxel[2] for c in plan.components])
-    if sequence == "none":
-        return [(n - 1, int(layers.max()))]
-    if sequence == "steps":
-        return [(s, int(layers[s])) for s in range(n)]
-    is_cube = plan.types == 0
-    out = []
-    top = None
-    for s in range(n):
-        if is_cube[s] and top is not None and layers[s] > top:
-            out.append((s - 1, int(top)))
-        if is_cube[s]:
-            top = layers[s] if top is None else max(top, layers[s])
-    out.append((n - 1, int(layers.max())))
-    return out
 
 
 def peer_check_stability(
@@ -409,48 +255,3 @@ def peer_check_stability(
 
 def _margin(utilization: float) -> float:
     return math.inf if utilization <= 1e-12 else 1.0 / utilization
-
-
-def _message(
-    plan: AssemblyPlan,
-    stable: bool,
-    feasible: bool,
-    margin: float,
-    exact: bool,
-    weakest: ConnectionLoad | None,
-    overhangs: tuple[Overhang, ...],
-    first_bad: int | None,
-) -> str:
-    parts = []
-    if not feasible:
-        parts.append(
-            "the finished structure has no static equilibrium: whatever the magnets hold, "
-            "it tips over its footprint on the plate"
-        )
-    elif math.isinf(margin):
-        parts.append("the finished structure stands on compression and friction alone")
-    else:
-        word = "stands" if stable else "does not stand"
-        bound = "" if exact else "at least "
-        parts.append(f"the finished structure {word} (withstands {bound}{margin:.2f} × gravity)")
-    if weakest is not None:
-        if weakest.kind == "cube-panel":
-            face = plan.components[weakest.second].face
-            what = f"the panel on face {face} of voxel {weakest.voxels[0]}"
-        else:
-            what = f"the face between voxels {weakest.voxels[0]} and {weakest.voxels[1]}"
-        parts.append(
-            f"the weakest connection is {what} ({weakest.mode}, "
-            f"{weakest.utilization:.0%} of capacity)"
-        )
-    if overhangs:
-        count = sum(len(o.voxels) for o in overhangs)
-        where = ", ".join(str(o.voxels[0]) for o in overhangs[:3])
-        parts.append(
-            f"{count} cube(s) in {len(overhangs)} overhang(s) hold only by magnets "
-            f"(starting at voxel {where})"
-        )
-    if first_bad is not None:
-        c = plan.components[first_bad]
-        parts.append(f"the build is first unstable at step {first_bad} (voxel {c.voxel})")
-    return "; ".join(parts)

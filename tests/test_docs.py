@@ -149,14 +149,19 @@ def test_progress_is_called_as_documented():
         progress=lambda stage, event: events.append((stage, event)),
     )
     stages = [s for s in STAGES if s != "check"]
-    assert events == [(s, e) for s in stages for e in ("start", "done")]
+    counts = [e for s, e in events if e not in ("start", "done")]
+    assert counts and all(("stability", e) in events for e in counts)  # "k/n" of a long stage
+    assert counts[-1] == "{0}/{0}".format(counts[-1].split("/")[1])
+    starts_and_ends = [(s, e) for s, e in events if e in ("start", "done")]
+    assert starts_and_ends == [(s, e) for s in stages for e in ("start", "done")]
     assert set(design.timings) == set(stages)
 
     events.clear()
     before = design.assignment.labels
     design.feedback("no panels at all", progress=lambda s, e: events.append((s, e)))
     assert design.assignment.labels != before
-    assert events == [(s, e) for s in ("plan", "stability") for e in ("start", "done")]
+    starts_and_ends = [(s, e) for s, e in events if e in ("start", "done")]
+    assert starts_and_ends == [(s, e) for s in ("plan", "stability") for e in ("start", "done")]
     events.clear()
     design.undo(progress=lambda s, e: events.append((s, e)))
     assert events == []  # back to labels already checked: nothing re-runs
