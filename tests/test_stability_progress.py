@@ -29,8 +29,8 @@ def test_the_layers_after_the_first_that_falls_are_not_checked():
     assert first is not None
     last = len(plan.components) - 1
     after = [c for c in report.checks if c.step > first and c.step != last]
-    # only the state that ends the failing layer (refined down to the step), none beyond
-    assert len(after) <= 1 and all(not c.stable for c in after)
+    # only states of the failing layer (its end, and the search down to the step), none beyond
+    assert all(not c.stable for c in after)
     assert all(c.layer == plan.components[first].voxel[2] for c in after)
     every = t2a.check_stability(plan, sequence="steps")
     assert len(every.checks) == len(plan.components) and len(layers) > 1

@@ -1,6 +1,7 @@
 """`check_stability`: does the structure stand, with what margin, and while it is built?
 
-A static check as a linear program (scipy's HiGHS, no commercial solver).
+A static check as a linear program (HiGHS through ``highspy``, no commercial
+solver).
 Each component is a rigid body loaded by gravity at its centre. Bodies meet
 in **connections**, each a contact square with four corner points:
 
@@ -18,10 +19,14 @@ magnet capacity in use at the worst connection) for which the forces balance
 every body. Because every other constraint is homogeneous, the structure
 withstands gravity times ``1 / u`` — the **margin** (infinite when it stands on
 compression and friction alone). It is stable when ``u <= 1``; when no forces
-balance at all, it would tip over its footprint on the plate whatever the
-magnets hold. The LP is built once with `scipy.sparse`; the intermediate
-states of the build (after each layer, or after every step) are sub-problems
-of it, selected by rows and columns.
+balance at all, it would tip over its footprint or slide on the plate
+whatever the magnets hold. The LP is built once with `scipy.sparse`
+(`t2a.assembly.stability_program`); the intermediate states of the build
+(after each layer, or after every step) are sub-problems of it, selected by
+rows and columns (`t2a.assembly.stability_states`) and solved by
+`t2a.assembly.stability_solve`. **Loads** in use (`t2a.Load`) are checked on
+the finished structure on top of gravity; the margin of a load case is the
+factor on all its loads, gravity included.
 
 **Overhangs** are cubes with no column of cubes under them down to the plate:
 they hold only by magnets, and are named whatever the margin.
@@ -229,19 +234,18 @@ def check_stability(
         i = bad[0]
         lo = points[i - 1][0] if i else -1  # stable (or nothing built)
         hi = points[i][0]
-        while hi - lo > 1 and sequence == "layers":
-            mid = (lo + hi) // 2
-            r = states.check(mid, near_failure=True)
-            checks.append(
+        if sequence == "layers":
+            hi, refined = states.first_unstable(lo, hi)
+            checks.extend(
                 BuildStateCheck(
-                    step=mid,
-                    layer=int(layers[mid]),
+                    step=step,
+                    layer=int(layers[step]),
                     stable=r.stable,
                     margin=r.margin,
                     exact=r.exact,
                 )
+                for step, r in refined
             )
-            lo, hi = (mid, hi) if r.stable else (lo, mid)
         first_bad = hi
     overhangs = find_overhangs(plan, prob.plate_layer)
     worked = _connection_loads(prob, final.solution, plan)

@@ -43,6 +43,15 @@ def long_check(plan: AssemblyPlan) -> str:
     )
 
 
+def _cores() -> int:
+    """Cores this process may use, at most 8 (more states at once would mostly be wasted)."""
+    try:
+        n = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        n = os.cpu_count() or 1
+    return max(1, min(n, 8))
+
+
 def margin_of(utilization: float) -> float:
     """The load factor withstood at ``utilization`` (inf when no magnet works)."""
     return math.inf if utilization <= 1e-12 else 1.0 / utilization
@@ -121,7 +130,7 @@ class States:
         With ``stop``, the states after the first unstable one are not checked
         (the build falls there). ``done`` is called as each state is checked.
         """
-        workers = min(len(steps), os.cpu_count() or 1)
+        workers = min(len(steps), _cores())
         out: list[StateResult] = []
         if not steps:
             return out
@@ -143,3 +152,18 @@ class States:
             self.threads = 0
         bad = next((i for i, r in enumerate(out) if not r.stable), None)
         return out if bad is None or not stop else out[: bad + 1]
+
+    def first_unstable(self, lo: int, hi: int) -> tuple[int, list[tuple[int, StateResult]]]:
+        """The first unstable step after ``lo`` (stable, or -1) up to ``hi`` (unstable).
+
+        A bisection, each state over every connection (HiGHS uses every core
+        on one program; two probes at once measured no faster). Returns the
+        step and the states it checked.
+        """
+        checked: list[tuple[int, StateResult]] = []
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            result = self.check(mid, near_failure=True)
+            checked.append((mid, result))
+            lo, hi = (mid, hi) if result.stable else (lo, mid)
+        return hi, checked
