@@ -352,9 +352,8 @@ def solve(
     left, load, pruned, wrench, gone = _prune(prob, conns, load_in, n_bodies)
     x = np.zeros((len(conns), _NVAR))
     critical = np.zeros((len(conns), 3))
-    where = {int(c): i for i, c in enumerate(conns)}
-    pos_pruned = np.array([where[int(c)] for c in pruned], dtype=int)
-    pos_left = np.array([where[int(c)] for c in left], dtype=int)
+    pos_pruned = np.searchsorted(conns, pruned)  # conns is sorted
+    pos_left = np.searchsorted(conns, left)
     u_pruned = 0.0
     if len(pruned):
         x[pos_pruned] = components_of(wrench, prob, pruned)
