@@ -197,7 +197,9 @@ def test_features_that_are_built_raise_no_warning(prompt):
 
 
 _PART_OF = {"armrests": "armrest", "stretchers": "stretcher", "shelf": "shelf",
-            "pedestal": "base", "lid": "lid"}  # fmt: skip
+            "pedestal": "base", "lid": "lid", "headboard": "headboard",
+            "footboard": "footboard", "doors": "door", "drawers": "drawer",
+            "chimney": "chimney", "handles": "handle"}  # fmt: skip
 _NAME = {"table": "dinner table", "coffee table": "cocktail table"}
 
 

@@ -1,4 +1,5 @@
-"""Built-in plugin: the ``parametric``, ``file``, ``meshy``, ``tripo`` and ``http`` generators."""
+"""Built-in plugin: the ``parametric``, ``file``, ``file-parts``, ``meshy``, ``tripo`` and
+``http`` generators."""
 
 from __future__ import annotations
 
@@ -14,11 +15,13 @@ def register_generators(register: Register) -> None:
     from t2a.generators.http import HttpGenerator
     from t2a.generators.meshy import MeshyGenerator
     from t2a.generators.parametric.backend import ParametricGenerator
+    from t2a.generators.part_program import PartsFileGenerator
     from t2a.generators.tripo import TripoGenerator
 
     for backend in (
         ParametricGenerator(),
         FileGenerator(),
+        PartsFileGenerator(),
         MeshyGenerator(),
         TripoGenerator(),
         HttpGenerator(),

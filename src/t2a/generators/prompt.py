@@ -17,6 +17,7 @@ objects it knows.
 
 from __future__ import annotations
 
+import difflib
 import re
 from typing import Literal
 
@@ -103,6 +104,9 @@ _FEATURES: dict[str, tuple[str, bool]] = {
     "knob": ("handles", True),
     "headrest": ("headrest", True),
     "mirror": ("mirror", True),
+    "chimney": ("chimney", True),
+    "headboard": ("headboard", True),
+    "footboard": ("footboard", True),
 }
 
 #: Categories that have a bar-height variant ("a bar table" is about 1.05 m tall).
@@ -112,8 +116,23 @@ BAR_HEIGHT_CATEGORIES = ("chair", "stool", "table")
 _COUNT_NOUNS: dict[str, str] = {
     **dict.fromkeys(["tier", "level", "layer", "deck", "storey", "story", "shelf"], "tiers"),
     "leg": "legs",
+    **dict.fromkeys(["step", "stair", "tread"], "steps"),
+    "rung": "rungs",
+    "door": "doors",
+    "drawer": "drawers",
 }
-_COUNT_LIMITS = {"tiers": (1, 12), "legs": (1, 8)}
+_COUNT_LIMITS = {
+    "tiers": (1, 12),
+    "legs": (1, 8),
+    "steps": (1, 24),
+    "rungs": (1, 30),
+    "doors": (1, 6),
+    "drawers": (1, 8),
+}
+# Counts that also ask for a part ("3 drawers" asks for drawers, "4 rungs" for stretchers).
+_COUNTED_FEATURES = {"drawers": "drawers", "doors": "doors", "rungs": "stretchers"}
+# Words after an object's name that make it a modifier ("a cabinet-style nightstand").
+_MODIFIER_AFTER = {"style", "styled", "shaped", "like", "inspired"}
 
 _NEGATORS = {"without", "no", "not", "none", "minus", "lacking", "sans", "never", "nor"}
 _SCOPE_BREAKS = {"with", "but", "having", "has", "plus", "including", ","}
@@ -202,14 +221,17 @@ class ObjectRequest(BaseModel):
         category: one of `CATEGORIES`.
         matched: the words that named the object (after singular forms).
         variant: a sub-kind the name implies ("bar" stool, "floor" lamp,
-            "side" table, "bookcase", "planter", "crate"...), or None.
+            "side" table, "bookcase", "planter", "crate", "dog" house...), or
+            None; for a letter, the glyph asked for ("A", "7").
         shape: "round", "square" or "rectangular" if the prompt says so.
         adjectives: size words found, from tall, low, wide, narrow, small,
             large, deep, shallow, long.
-        counts: "tiers" and/or "legs" if the prompt gives a number of them.
+        counts: "tiers", "legs", "steps", "rungs", "doors" and/or "drawers" if the
+            prompt gives a number of them.
         features: parts asked for (True) or refused (False): armrests, back,
-            lid, stretchers, pedestal, shelf, legs, "bar height", and parts
-            no builder makes (drawers, doors, wheels, cushion, handles,
+            lid, stretchers, pedestal, shelf, legs, "bar height", chimney,
+            headboard, footboard, drawers, doors, handles (built by some
+            categories only), and parts no builder makes (wheels, cushion,
             headrest, mirror), so that the builder can say it ignored them.
         feature_words: for each feature, the prompt's words that set it
             ("without leg", "drawer"; a name's preset in parentheses).
@@ -239,14 +261,53 @@ class ObjectRequest(BaseModel):
         return self.features.get(name, default)
 
 
-def _unknown_object(text: str) -> PromptError:
+#: Families suggested when no word of an unknown request resembles a known name:
+#: simple solids that every cube grid shows well.
+_FALLBACK_SUGGESTIONS = ("box", "tower", "house")
+
+
+def closest_categories(words: list[str], n: int = 3) -> list[str]:
+    """The categories whose names are spelt most like the request's words (at most ``n``).
+
+    Args:
+        words: the request's tokens (`_tokens`).
+        n: how many categories to return.
+
+    Returns:
+        Categories of `CATEGORIES`, closest first; `_FALLBACK_SUGGESTIONS` when
+        no word is close to any name ("a giraffe").
+    """
+    names = sorted(CATEGORY_WORDS)
+    scored: list[tuple[float, str]] = []
+    for w in words:
+        if len(w) < 3 or not w.isalpha():
+            continue
+        for name in difflib.get_close_matches(w, names, n=5, cutoff=0.6):
+            ratio = difflib.SequenceMatcher(None, w, name).ratio()
+            scored.append((ratio, CATEGORY_WORDS[name][0]))
+    ranked = [c for _, c in sorted(scored, key=lambda rc: -rc[0])]
+    found = list(dict.fromkeys(ranked))[:n]
+    return found or list(_FALLBACK_SUGGESTIONS[:n])
+
+
+def _unknown_object(text: str, words: list[str]) -> PromptError:
     known = "; ".join(CATEGORIES.values())
+    closest = ", ".join(closest_categories(words))
     return PromptError(
-        f"the parametric generator cannot tell what object {text!r} asks for. "
-        f"It builds: {known}. Name one of them (e.g. 'a round coffee table', "
-        f"'a bookshelf with 3 shelves'), or bring your own mesh with `--mesh FILE` "
+        f"the parametric generator cannot tell what object {text!r} asks for; the "
+        f"closest objects it builds are: {closest}. It builds: {known}. Name one of "
+        f"them (e.g. 'a round coffee table', 'a staircase with 5 steps'). To build "
+        f"anything else, `--generator parts` with a provider (e.g. `--vlm openai`) has a "
+        f"language model write the object; or bring your own mesh with `--mesh FILE` "
         f"(generator 'file'), or use a text-to-3D generator ('meshy' or 'http')."
     )
+
+
+def _read_glyph(words: list[str], end: int) -> str | None:
+    """The letter or digit named right after a letter's name ("letter a", "digit 7")."""
+    if end < len(words) and re.fullmatch(r"[a-z0-9]", words[end]):
+        return words[end].upper()
+    return None
 
 
 def read_request(text: str) -> ObjectRequest:
@@ -271,7 +332,7 @@ def read_request(text: str) -> ObjectRequest:
     counts, counted = _read_counts(words, used, text)
     found = _find_category(words, counted)
     if found is None:
-        raise _unknown_object(text)
+        raise _unknown_object(text, words)
     start, end, phrase = found
     category, preset = CATEGORY_WORDS.get(phrase) or HINTS[phrase]
     used.update(range(start, end))
@@ -280,10 +341,16 @@ def read_request(text: str) -> ObjectRequest:
     read, read_words = _read_features(words, used)
     features.update(read)
     feature_words.update(read_words)
+    for name, feature in _COUNTED_FEATURES.items():
+        if name in counts and feature not in features:
+            features[feature] = True
+            feature_words[feature] = f"{counts[name]} {name}"
     if category in ("shelf",):
         features.pop("shelf", None)
         feature_words.pop("shelf", None)
     variant = preset.get("variant")
+    if category == "letter":
+        variant = _read_glyph(words, end) or variant
     if features.get("bar height") and category in BAR_HEIGHT_CATEGORIES:
         variant = "bar"
     adjectives = list(preset.get("adjectives", ()))
@@ -334,7 +401,8 @@ def _find_category(words: list[str], counted: set[int]) -> tuple[int, int, str] 
     def rank(match: tuple[int, int, str]) -> tuple[int, int, int]:
         start, end, _ = match
         is_counted = int(any(i in counted for i in range(start, end)))
-        return (is_counted, int(_after_preposition(words, start)), start)
+        modifier = end < len(words) and words[end] in _MODIFIER_AFTER
+        return (is_counted or modifier, int(_after_preposition(words, start)), start)
 
     return min(chosen, key=rank)
 

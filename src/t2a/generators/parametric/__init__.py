@@ -17,7 +17,19 @@ from collections.abc import Callable
 import numpy as np
 
 from t2a.errors import PromptError, T2AWarning
-from t2a.generators.parametric import lighting, seating, storage, tables, vessels
+from t2a.generators.parametric import (
+    beds,
+    buildings,
+    cabinets,
+    drinkware,
+    ladders,
+    letters,
+    lighting,
+    seating,
+    storage,
+    tables,
+    vessels,
+)
 from t2a.generators.parametric.parts import PartsBuilder
 from t2a.generators.parametric.sizing import Dims
 from t2a.generators.prompt import CATEGORIES, ObjectRequest, read_request
@@ -48,6 +60,16 @@ BUILDERS: dict[str, Builder] = {
     "box": storage.box,
     "bowl": vessels.bowl,
     "vase": vessels.vase,
+    "stairs": buildings.stairs,
+    "pyramid": buildings.pyramid,
+    "arch": buildings.arch,
+    "tower": buildings.tower,
+    "house": buildings.house,
+    "letter": letters.letter,
+    "bed": beds.bed,
+    "cabinet": cabinets.cabinet,
+    "ladder": ladders.ladder,
+    "mug": drinkware.mug,
 }
 
 assert set(BUILDERS) == set(CATEGORIES)
@@ -68,11 +90,23 @@ OPTIONAL_PARTS: dict[str, frozenset[str]] = {
     "bowl": frozenset(),
     "vase": frozenset(),
     "box": frozenset({"lid"}),
+    "stairs": frozenset(),
+    "pyramid": frozenset(),
+    "arch": frozenset(),
+    "tower": frozenset(),
+    "house": frozenset({"doors", "chimney"}),
+    "letter": frozenset(),
+    "bed": frozenset({"headboard", "footboard"}),
+    "cabinet": frozenset({"doors", "drawers"}),
+    "ladder": frozenset(),
+    "mug": frozenset({"handles"}),
 }
 
 #: Category -> features it always has (asking for them is fine, refusing them is ignored).
 BUILT_PARTS: dict[str, frozenset[str]] = {
-    c: frozenset({"legs"} if c in _LEGGED else set()) for c in CATEGORIES
+    **{c: frozenset({"legs"} if c in _LEGGED else set()) for c in CATEGORIES},
+    "bed": frozenset({"legs"}),
+    "ladder": frozenset({"stretchers"}),  # its rungs
 }
 
 assert set(OPTIONAL_PARTS) == set(CATEGORIES)

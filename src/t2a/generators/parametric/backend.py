@@ -19,7 +19,8 @@ class ParametricGenerator(Generator):
     name = "parametric"
     description = (
         "offline: chairs, stools, benches, tables, desks, lamps, shelves, bins, bowls, "
-        "vases, boxes built from named parts (metres, z up)"
+        "vases, boxes, stairs, arches, towers, houses, beds, cabinets, ladders, mugs, "
+        "block letters and more, built from named parts (metres, z up)"
     )
 
     class Options(BaseModel):
