@@ -213,19 +213,19 @@ def test_a_letter_with_no_glyph_named_is_an_a_and_sizes_are_honoured():
     ("prompt", "closest"),
     [("a staircse", "stairs"), ("a towr please", "tower"), ("a pyramyd", "pyramid")],
 )
-def test_unknown_objects_name_the_closest_families_and_the_parts_generator(prompt, closest):
+def test_unknown_objects_name_the_closest_families_and_part_programs(prompt, closest):
     with pytest.raises(t2a.PromptError) as info:
         read_request(prompt)
     message = str(info.value)
     head = message.split("It builds:")[0]
     assert closest in head
-    assert "--generator parts" in message
+    assert "--generator file-parts" in message
 
 
 def test_an_object_like_no_family_still_gets_suggestions():
     with pytest.raises(t2a.PromptError, match=r"closest objects it builds are: \w+") as info:
         read_request("a giraffe")
-    assert "--generator parts" in str(info.value)
+    assert "--generator file-parts" in str(info.value)
 
 
 def test_beds_have_their_widths_and_ends():

@@ -297,9 +297,10 @@ def _unknown_object(text: str, words: list[str]) -> PromptError:
         f"the parametric generator cannot tell what object {text!r} asks for; the "
         f"closest objects it builds are: {closest}. It builds: {known}. Name one of "
         f"them (e.g. 'a round coffee table', 'a staircase with 5 steps'). To build "
-        f"anything else, `--generator parts` with a provider (e.g. `--vlm openai`) has a "
-        f"language model write the object; or bring your own mesh with `--mesh FILE` "
-        f"(generator 'file'), or use a text-to-3D generator ('meshy' or 'http')."
+        f"anything else, describe it as a part program of boxes, cylinders and other "
+        f"primitives and build it with `--generator file-parts` (docs/generators.md); or "
+        f"bring your own mesh with `--mesh FILE` (generator 'file'), or use a text-to-3D "
+        f"generator ('meshy' or 'http')."
     )
 
 
