@@ -73,8 +73,10 @@ __all__ = [
 GRAVITY = 9.81
 
 
-def _connection_loads(prob: Problem, sol: Solution, plan: AssemblyPlan) -> list[ConnectionLoad]:
-    """Every magnet connection that works in ``sol``, the one limiting the margin first.
+def _connection_loads(
+    prob: Problem, sol: Solution, plan: AssemblyPlan, limit: int
+) -> list[ConnectionLoad]:
+    """The ``limit`` most used magnet connections in ``sol``, the one limiting the margin first.
 
     The limiting one is the connection with the largest dual value (how much
     its capacity limits the margin); the rest follow by utilization.
@@ -99,8 +101,10 @@ def _connection_loads(prob: Problem, sol: Solution, plan: AssemblyPlan) -> list[
         order.remove(best)
         order.insert(0, best)
     comps = plan.components
-    out = []
+    out: list[ConnectionLoad] = []
     for i in order:
+        if len(out) == limit:
+            break
         if value[i] <= 1e-9:
             continue
         j = int(conns[i])
@@ -248,13 +252,14 @@ def check_stability(
             )
         first_bad = hi
     overhangs = find_overhangs(plan, prob.plate_layer)
-    worked = _connection_loads(prob, final.solution, plan)
+    worked = _connection_loads(prob, final.solution, plan, 1)
     weakest = worked[0] if worked else None
     stable, margin, final_exact = final.stable, final.margin, final.exact
     case_checks = []
     for case, load in zip(cases, rhs, strict=True):
         r = states.check(n - 1, load=load)
-        check = _case_check(plan, case, _connection_loads(prob, r.solution, plan), r)
+        worked_case = _connection_loads(prob, r.solution, plan, LISTED_CONNECTIONS)
+        check = _case_check(plan, case, worked_case, r)
         case_checks.append(with_advice(plan, check, gravity_margin=margin, gravity=gravity))
     checks.sort(key=lambda c: c.step)
     return StabilityReport(
@@ -311,7 +316,7 @@ def _case_check(
         margin=margin,
         exact=exact,
         weakest=weakest,
-        utilization=tuple(worked[:LISTED_CONNECTIONS]),
+        utilization=tuple(worked),
         message=text,
     )
 
