@@ -39,7 +39,8 @@ def long_check(plan: AssemblyPlan) -> str:
     layers = len({c.voxel[2] for c in plan.components})
     return (
         f"{n} components in {layers} layers: the stability check solves a program of "
-        f"thousands of contacts for each layer and may take a minute or more"
+        f"thousands of contacts for each layer, which takes seconds to minutes (about a "
+        f"minute for 6,000 components on two cores)"
     )
 
 
