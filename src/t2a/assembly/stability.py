@@ -216,40 +216,17 @@ def check_stability(
     final = states.check(n - 1)
     if progress is not None:
         progress(len(points), len(points))
-    if len(results) == len(points) - 1:
-        results.append(final)
-    checks = [
-        BuildStateCheck(step=step, layer=layer, stable=r.stable, margin=r.margin, exact=r.exact)
-        for (step, layer), r in zip(points, results, strict=False)
-    ]
-    if checks[-1].step != n - 1:
-        checks.append(
-            BuildStateCheck(
-                step=n - 1,
-                layer=points[-1][1],
-                stable=final.stable,
-                margin=final.margin,
-                exact=final.exact,
-            )
-        )
+    # the states checked in order (all, or up to the first unstable), then the finished one
+    checked = [*zip(points, results, strict=False), ((n - 1, points[-1][1]), final)]
+    checks = [_state_check(step, layer, r) for (step, layer), r in checked]
     first_bad: int | None = None
-    bad = [i for i, r in enumerate(results) if not r.stable]
-    if bad:
-        i = bad[0]
+    i = next((k for k, (_, r) in enumerate(checked) if not r.stable), None)
+    if i is not None:
         lo = points[i - 1][0] if i else -1  # stable (or nothing built)
         hi = points[i][0]
         if sequence == "layers":
             hi, refined = states.first_unstable(lo, hi)
-            checks.extend(
-                BuildStateCheck(
-                    step=step,
-                    layer=int(layers[step]),
-                    stable=r.stable,
-                    margin=r.margin,
-                    exact=r.exact,
-                )
-                for step, r in refined
-            )
+            checks.extend(_state_check(step, int(layers[step]), r) for step, r in refined)
         first_bad = hi
     overhangs = find_overhangs(plan, prob.plate_layer)
     worked = _connection_loads(prob, final.solution, plan, 1)
@@ -281,6 +258,12 @@ def check_stability(
             first_bad,
         ),
         load_cases=tuple(case_checks),
+    )
+
+
+def _state_check(step: int, layer: int, state: StateResult) -> BuildStateCheck:
+    return BuildStateCheck(
+        step=step, layer=layer, stable=state.stable, margin=state.margin, exact=state.exact
     )
 
 
