@@ -177,7 +177,7 @@ def _run_help(capsys) -> str:
 def test_run_help_lists_installed_backends_plugins_included(recording, capsys):
     text = _run_help(capsys)
     assert "--generator-option KEY=VALUE" in text and "--assigner-option KEY=VALUE" in text
-    assert "(installed: file, file-parts, http, meshy, parametric, recording, tripo)" in text
+    assert "(installed: file, file-parts, http, meshy, parametric, parts, recording, tripo)" in text
     assert "(installed: heuristic, random, recording, rule, vlm)" in text
     assert "(installed: anthropic, gemini, openai, replay)" in text
     assert (

@@ -6,11 +6,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import trimesh
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import t2a
+from part_bodies import bodies as _bodies
+from part_bodies import is_one_body as _is_one_body
+from part_bodies import pieces as _pieces
 from t2a.generators import build_mesh, read_request
 from t2a.generators.parametric.letters import GLYPHS
 
@@ -46,34 +48,6 @@ PHRASINGS = {
 }
 
 CASES = [(p, c, parts) for c, (prompts, parts) in PHRASINGS.items() for p in prompts]
-
-
-def _bodies(mesh: t2a.Mesh) -> list[trimesh.Trimesh]:
-    return trimesh.Trimesh(mesh.vertices, mesh.faces, process=False).split(only_watertight=False)
-
-
-def _is_one_body(mesh: t2a.Mesh) -> bool:
-    """Whether the mesh's solids form one group in which each touches or overlaps another."""
-    boxes = [body.bounds for body in _bodies(mesh)]
-    parent = list(range(len(boxes)))
-
-    def root(i: int) -> int:
-        while parent[i] != i:
-            i = parent[i]
-        return i
-
-    for i, a in enumerate(boxes):
-        for j in range(i):
-            b = boxes[j]
-            if (a[0] <= b[1] + 1e-6).all() and (b[0] <= a[1] + 1e-6).all():
-                parent[root(i)] = root(j)
-    return len({root(i) for i in range(len(boxes))}) == 1
-
-
-def _pieces(mesh: t2a.Mesh, part: str) -> int:
-    index = mesh.part_names.index(part)
-    sub = trimesh.Trimesh(mesh.vertices, mesh.faces[mesh.face_part == index], process=False)
-    return len(sub.split(only_watertight=False))
 
 
 @pytest.mark.parametrize(("prompt", "category", "parts"), CASES)
@@ -219,13 +193,13 @@ def test_unknown_objects_name_the_closest_families_and_part_programs(prompt, clo
     message = str(info.value)
     head = message.split("It builds:")[0]
     assert closest in head
-    assert "--generator file-parts" in message
+    assert "--generator parts --vlm" in message and "--parts FILE" in message
 
 
 def test_an_object_like_no_family_still_gets_suggestions():
     with pytest.raises(t2a.PromptError, match=r"closest objects it builds are: \w+") as info:
         read_request("a giraffe")
-    assert "--generator file-parts" in str(info.value)
+    assert "--generator parts" in str(info.value)
 
 
 def test_beds_have_their_widths_and_ends():

@@ -105,7 +105,7 @@ def test_absurd_size_is_refused() -> None:
     for part in mug["parts"]:
         part["shape"]["radius"] *= 300
     problems = check_program(mug)
-    assert any("more than the 10 m a mug can plausibly be" in p for p in problems)
+    assert any("more than the 0.75 m a mug can plausibly be" in p for p in problems)
     assert any(
         "1.10 m across, more than the 0.5 m" in p
         for p in check_program(EXAMPLES["dog house"], max_size=0.5)

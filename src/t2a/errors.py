@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import reprlib
 from collections.abc import Callable, Iterable
-from typing import Any
+from typing import Any, NamedTuple
 
 from pydantic import ValidationError
 
@@ -17,7 +17,9 @@ __all__ = [
     "AssignmentError",
     "BackendClashError",
     "BackendError",
+    "Blocker",
     "DiscretizationError",
+    "EditError",
     "ExecutionError",
     "FeasibilityError",
     "GeneratorError",
@@ -115,6 +117,23 @@ class AssignmentError(T2AError):
 
 class PlanError(T2AError):
     """An assembly plan cannot be made or is unsound."""
+
+
+class Blocker(NamedTuple):
+    """A component in the way of an edit: the plan it is in, its step there, kind and voxel."""
+
+    plan: str  # "built" or "wanted"
+    step: int  # its index in that plan's components
+    kind: str  # "structural" or "panel"
+    voxel: tuple[int, int, int]
+
+
+class EditError(PlanError):
+    """The wanted plan cannot be reached from the built one; ``blockers`` are in the way."""
+
+    def __init__(self, message: str, blockers: Iterable[Blocker] = ()) -> None:
+        self.blockers = tuple(blockers)
+        super().__init__(message)
 
 
 class FeasibilityError(T2AError):

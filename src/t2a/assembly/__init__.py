@@ -5,6 +5,8 @@
 - `verify_sequence` (`t2a.assembly.verify`): what is wrong with an order.
 - `check_stability` (`t2a.assembly.stability`): a static linear program over
   contact and magnet forces (scipy HiGHS).
+- `edit_plan` / `disassembly_plan` (`t2a.assembly.edit`): change a built
+  structure, or take it back into stock, in a supported, stable order.
 - `bill_of_materials` (`t2a.assembly.bom`) and the files of `t2a.assembly.export`.
 """
 
@@ -16,6 +18,7 @@ from t2a._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from t2a.assembly.bom import BillOfMaterials, bill_of_materials
+    from t2a.assembly.edit import disassembly_plan, edit_plan
     from t2a.assembly.export import (
         assembly_scene,
         components_csv,
@@ -48,6 +51,8 @@ __all__ = [
     "bill_of_materials",
     "check_stability",
     "components_csv",
+    "disassembly_plan",
+    "edit_plan",
     "export_plan",
     "load_plan",
     "plan_assembly",
@@ -74,6 +79,8 @@ __getattr__, __dir__ = lazy_exports(
         "bill_of_materials": "t2a.assembly.bom",
         "check_stability": "t2a.assembly.stability",
         "components_csv": "t2a.assembly.export",
+        "disassembly_plan": "t2a.assembly.edit",
+        "edit_plan": "t2a.assembly.edit",
         "export_plan": "t2a.assembly.export",
         "load_plan": "t2a.assembly.export",
         "plan_assembly": "t2a.assembly.sequence",

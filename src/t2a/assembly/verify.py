@@ -38,6 +38,10 @@ class Violation(T2AModel):
     code: str = Field(description="duplicate, pose, unsupported, no-cube, hidden-face, ...")
     component: Component
     message: str
+    blocker: int | None = Field(
+        default=None,
+        description="step of the component in the way (code 'blocked'; None for the plate)",
+    )
 
 
 def _name(c: Component) -> str:
@@ -52,13 +56,20 @@ class _Found:
 
     def __init__(self, comps: tuple[Component, ...]) -> None:
         self.comps = comps
-        self.items: list[tuple[int, str, str]] = []
+        self.items: list[tuple[int, str, str, int | None]] = []
 
-    def add(self, mask_or_idx: np.ndarray, code: str, text: str | list[str]) -> None:
+    def add(
+        self,
+        mask_or_idx: np.ndarray,
+        code: str,
+        text: str | list[str],
+        blockers: list[int | None] | None = None,
+    ) -> None:
         idx = np.flatnonzero(mask_or_idx) if mask_or_idx.dtype == bool else mask_or_idx
         texts = text if isinstance(text, list) else [text] * len(idx)
-        for i, msg in zip(idx.tolist(), texts):
-            self.items.append((i, code, f"{_name(self.comps[i])}: {msg}"))
+        by = blockers if blockers is not None else [None] * len(idx)
+        for i, msg, b in zip(idx.tolist(), texts, by):
+            self.items.append((i, code, f"{_name(self.comps[i])}: {msg}", b))
 
 
 def verify_sequence(plan: AssemblyPlan) -> list[Violation]:
@@ -101,8 +112,8 @@ def verify_sequence(plan: AssemblyPlan) -> list[Violation]:
     _corridors(found, world, voxels, backs, is_panel, cube_idx, panel_idx, h)
     found.items.sort(key=lambda f: f[0])
     return [
-        Violation.model_construct(step=i, code=code, component=comps[i], message=msg)
-        for i, code, msg in found.items
+        Violation.model_construct(step=i, code=code, component=comps[i], message=msg, blocker=b)
+        for i, code, msg, b in found.items
     ]
 
 
@@ -228,11 +239,13 @@ def _corridors(
         first = np.ones(len(order), bool)
         first[1:] = m[order][1:] != m[order][:-1]
         sel = order[first]
-        texts = []
+        texts: list[str] = []
+        by: list[int | None] = []
         for kind, step in zip(k[sel].tolist(), s[sel].tolist()):
             if kind in (CUBE, PANEL):
                 what = f"the {_name(found.comps[step])} placed at step {step}"
             else:
                 what = "the build plate"
             texts.append(f"approach within the safe height is blocked by {what}")
-        found.add(movers[m[sel]], "blocked", texts)
+            by.append(step if kind in (CUBE, PANEL) else None)
+        found.add(movers[m[sel]], "blocked", texts, by)

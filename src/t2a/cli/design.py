@@ -142,6 +142,13 @@ def add_parser(sub: Any) -> None:
     run.add_argument("--mesh", type=Path, help="use this mesh file instead of generating")
     run.add_argument("--generator", default="parametric", help="generator of the mesh")
     run.add_argument(
+        "--parts",
+        type=Path,
+        metavar="FILE",
+        help="build this part program JSON file (a run's parts.json, or one written by hand): "
+        "short for --generator file-parts --generator-option program=FILE",
+    )
+    run.add_argument(
         "--generator-option",
         action="append",
         metavar="KEY=VALUE",
@@ -158,7 +165,9 @@ def add_parser(sub: Any) -> None:
         help="an option of the assigner, repeatable (e.g. seed=3 for random); VALUE as for "
         "--generator-option",
     )
-    run.add_argument("--vlm", help="VLM provider for --assigner vlm")
+    run.add_argument(
+        "--vlm", help="VLM provider for --assigner vlm and --generator parts (default gemini)"
+    )
     run.add_argument("--model", help="model name for the provider")
     run.add_argument("--pitch", type=float, help="cube edge in metres (default 0.10)")
     run.add_argument(
@@ -326,6 +335,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     generator_options = _key_values("--generator-option", args.generator_option)
     if generator_options and args.mesh is not None:
         raise T2AError("--generator-option has no effect with --mesh: no generator runs")
+    if args.parts is not None:
+        if args.mesh is not None or args.generator not in ("parametric", "file-parts"):
+            raise T2AError(
+                "--parts builds a part program with the file-parts generator; drop --mesh "
+                "and --generator, or drop --parts"
+            )
+        args.generator = "file-parts"
+        generator_options["program"] = str(args.parts)
     if generator_options:
         options["generator_options"] = generator_options
     if args.assigner_option:

@@ -5,6 +5,9 @@
 - `read_request`: the request reader behind it (categories, synonyms, sizes), giving
   an `ObjectRequest`.
 - `load_mesh` / ``file``: OBJ, STL, PLY, OFF, GLB and GLTF files as found.
+- `t2a.generators.part_program` / ``file-parts``: objects written as part programs
+  (named primitives), checked and built; ``parts`` (`t2a.generators.parts_model`):
+  a language model writes the part program.
 """
 
 from __future__ import annotations

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from t2a.generators.names_more import MORE_CATEGORIES, MORE_WORDS
+
 __all__ = ["CATEGORIES", "CATEGORY_WORDS", "HINTS", "Preset"]
 
 #: Every object category the parametric generator builds, with a few of the names it answers to.
@@ -36,6 +38,7 @@ CATEGORIES: dict[str, str] = {
     "cabinet": "cabinet, cupboard, wardrobe, dresser, kitchen island (doors, drawers)",
     "ladder": "ladder, step ladder (N rungs)",
     "mug": "mug, cup, teacup, tumbler",
+    **MORE_CATEGORIES,
 }
 
 Preset = dict[str, Any]
@@ -225,7 +228,6 @@ CATEGORY_WORDS: dict[str, tuple[str, Preset]] = {
     "lighthouse": ("tower", {"shape": "round", "adjectives": ("tall",)}),
     "light house": ("tower", {"shape": "round", "adjectives": ("tall",)}),
     "block tower": ("tower", {}),
-    "castle": ("tower", {}),
     # house
     "house": ("house", {}),
     "little house": ("house", {}),
@@ -311,6 +313,9 @@ CATEGORY_WORDS: dict[str, tuple[str, Preset]] = {
     "tumbler": ("mug", {"variant": "tumbler"}),
     "beaker": ("mug", {"variant": "tumbler"}),
 }
+# the outdoor, toy and monument families (`t2a.generators.names_more`): one table, no name twice
+assert not CATEGORY_WORDS.keys() & MORE_WORDS.keys()
+CATEGORY_WORDS.update(MORE_WORDS)
 
 #: Words that hint at an object without naming it, used only when no name is found:
 #: "somewhere to sit" is a chair, "a place for my books" a shelf.

@@ -51,6 +51,8 @@ __all__ = [
     "check_program",
     "load_program",
     "part_program_schema",
+    "plausible_size",
+    "save_program",
 ]
 
 #: Thinnest part dimension accepted, metres (a panel is 5 mm).
@@ -61,6 +63,12 @@ GROUND_TOLERANCE = 0.01
 CONTACT_TOLERANCE = 0.005
 #: Most solids (parts times their copies) a program may make.
 MAX_SOLIDS = 500
+#: Largest and smallest extent of an object whose kind the size table does not know, metres.
+MAX_SIZE, MIN_SIZE = 10.0, 0.05
+#: How far past its kind's size range (`t2a.generators.parametric.sizing.LIMITS`) an
+#: object may go: its largest extent may be this many times the range's largest
+#: upper bound, and 1 / this times the largest lower bound.
+SIZE_SLACK = 1.25
 
 Length = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 Vec3 = tuple[
@@ -271,6 +279,14 @@ def load_program(path: str | Path) -> PartProgram:
     return _validated(data, p.name)
 
 
+def save_program(program: PartProgram, path: str | Path) -> Path:
+    """Write ``program`` as indented JSON that `load_program` reads back, atomically
+    (a failed write leaves no half-written file). Returns the path."""
+    from t2a._files import write_atomic
+
+    return write_atomic(path, program.model_dump_json(indent=2) + "\n")
+
+
 def _validated(data: Any, source: str) -> PartProgram:
     try:
         return PartProgram.model_validate(data)
@@ -285,8 +301,8 @@ def check_program(
     program: PartProgram | Mapping[str, Any],
     *,
     cell: Cell | None = None,
-    max_size: float = 10.0,
-    min_size: float = 0.05,
+    max_size: float | None = None,
+    min_size: float | None = None,
     sections: int = 32,
 ) -> list[str]:
     """What keeps ``program`` from being built, one sentence each; empty if nothing.
@@ -295,8 +311,10 @@ def check_program(
         program: a `PartProgram`, or its JSON data (if that breaks the schema, the
             schema problems are the only ones returned).
         cell: an optional `t2a.Cell`: the object at its real size must fit its plate.
-        max_size: the object's largest extent must be at most this, metres.
-        min_size: the object's largest extent must be at least this, metres.
+        max_size: the object's largest extent must be at most this, metres; None:
+            what is plausible for the kind of object it names (`plausible_size`).
+        min_size: the object's largest extent must be at least this, metres; None:
+            as for ``max_size``.
         sections: segments around round parts, as `build_program` will build them.
     """
     if not isinstance(program, PartProgram):
@@ -318,16 +336,20 @@ def check_program(
     points = np.vstack([v for _, (v, _) in solids])
     lo, hi = points.min(axis=0), points.max(axis=0)
     size = float((hi - lo).max())
+    plausible_lo, plausible_hi = plausible_size(program.object)
+    max_size = plausible_hi if max_size is None else max_size
+    min_size = plausible_lo if min_size is None else min_size
+    what = program.object or "object"
     if size > max_size:
-        what = program.object or "object"
         problems.append(
             f"The object is {size:.2f} m across, more than the {max_size:g} m a {what} "
             f"can plausibly be; give its parts real sizes in metres."
         )
     elif size < min_size:
         problems.append(
-            f"The object is only {size * 100:.1f} cm across, less than {min_size * 100:g} cm; "
-            f"give its parts real sizes in metres."
+            f"The object is only {size * 100:.1f} cm across, less than the "
+            f"{min_size * 100:g} cm a {what} can plausibly be; give its parts real sizes "
+            f"in metres."
         )
     if cell is not None:
         px, py = cell.plate_size
@@ -339,6 +361,33 @@ def check_program(
     problems += ground_problems(solids, float(lo[2]), GROUND_TOLERANCE)
     problems += body_problems(solids, CONTACT_TOLERANCE, GROUND_TOLERANCE)
     return problems
+
+
+def plausible_size(what: str) -> tuple[float, float]:
+    """The range of largest extents, metres, plausible for an object named ``what``.
+
+    When ``what`` names a kind the parametric generator knows ("a mug", "dog
+    house", "bookcase"), its size range (`t2a.generators.parametric.sizing.LIMITS`)
+    widened by `SIZE_SLACK`; otherwise `MIN_SIZE` to `MAX_SIZE`.
+    """
+    import warnings
+
+    from t2a.errors import PromptError
+    from t2a.generators.parametric.sizing import LIMITS
+    from t2a.generators.prompt import read_request
+
+    if not what.strip():
+        return MIN_SIZE, MAX_SIZE
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            category = read_request(what).category
+    except PromptError:
+        return MIN_SIZE, MAX_SIZE
+    ranges = LIMITS.get(category)
+    if ranges is None:
+        return MIN_SIZE, MAX_SIZE
+    return max(r[0] for r in ranges) / SIZE_SLACK, max(r[1] for r in ranges) * SIZE_SLACK
 
 
 def build_program(
@@ -373,6 +422,9 @@ class PartsFileGenerator(Generator):
 
         program: Path = Field(description="the part program JSON file")
         sections: int = Field(32, ge=6, le=256, description="segments around round parts")
+        record: Path | None = Field(
+            None, description="where to write a copy of the checked program (a run's parts.json)"
+        )
 
     def generate(self, prompt: str, *, seed: int = 0, **options: Any) -> Mesh:
         """Load, check and build the part program given as option ``program``."""
@@ -388,4 +440,6 @@ class PartsFileGenerator(Generator):
             raise GeneratorError(
                 f"the part program {opts.program.name!r} cannot be built: " + " ".join(problems)
             )
+        if opts.record is not None:
+            save_program(program, opts.record)
         return build_program(program, sections=opts.sections)

@@ -115,11 +115,14 @@ BAR_HEIGHT_CATEGORIES = ("chair", "stool", "table")
 # Nouns that numbers count: stem -> count name.
 _COUNT_NOUNS: dict[str, str] = {
     **dict.fromkeys(["tier", "level", "layer", "deck", "storey", "story", "shelf"], "tiers"),
+    **dict.fromkeys(["ball", "snowball"], "tiers"),  # a snowman's
     "leg": "legs",
     **dict.fromkeys(["step", "stair", "tread"], "steps"),
     "rung": "rungs",
     "door": "doors",
     "drawer": "drawers",
+    **{w: f"{w}s" for w in ("post", "section", "span", "wheel", "fin", "tower", "sail")},
+    "blade": "sails",
 }
 _COUNT_LIMITS = {
     "tiers": (1, 12),
@@ -128,9 +131,21 @@ _COUNT_LIMITS = {
     "rungs": (1, 30),
     "doors": (1, 6),
     "drawers": (1, 8),
+    "posts": (1, 40),
+    "sections": (1, 39),
+    "spans": (1, 12),
+    "wheels": (1, 18),
+    "fins": (1, 12),
+    "towers": (1, 12),
+    "sails": (1, 12),
 }
 # Counts that also ask for a part ("3 drawers" asks for drawers, "4 rungs" for stretchers).
-_COUNTED_FEATURES = {"drawers": "drawers", "doors": "doors", "rungs": "stretchers"}
+_COUNTED_FEATURES = {
+    "drawers": "drawers",
+    "doors": "doors",
+    "rungs": "stretchers",
+    "wheels": "wheels",
+}
 # Words after an object's name that make it a modifier ("a cabinet-style nightstand").
 _MODIFIER_AFTER = {"style", "styled", "shaped", "like", "inspired"}
 
@@ -226,12 +241,13 @@ class ObjectRequest(BaseModel):
         shape: "round", "square" or "rectangular" if the prompt says so.
         adjectives: size words found, from tall, low, wide, narrow, small,
             large, deep, shallow, long.
-        counts: "tiers", "legs", "steps", "rungs", "doors" and/or "drawers" if the
-            prompt gives a number of them.
+        counts: "tiers", "legs", "steps", "rungs", "doors", "drawers", "posts",
+            "sections", "spans", "wheels", "fins", "towers" and/or "sails" (or
+            blades) if the prompt gives a number of them.
         features: parts asked for (True) or refused (False): armrests, back,
             lid, stretchers, pedestal, shelf, legs, "bar height", chimney,
-            headboard, footboard, drawers, doors, handles (built by some
-            categories only), and parts no builder makes (wheels, cushion,
+            headboard, footboard, drawers, doors, handles, wheels (built by
+            some categories only), and parts no builder makes (cushion,
             headrest, mirror), so that the builder can say it ignored them.
         feature_words: for each feature, the prompt's words that set it
             ("without leg", "drawer"; a name's preset in parentheses).
@@ -297,10 +313,11 @@ def _unknown_object(text: str, words: list[str]) -> PromptError:
         f"the parametric generator cannot tell what object {text!r} asks for; the "
         f"closest objects it builds are: {closest}. It builds: {known}. Name one of "
         f"them (e.g. 'a round coffee table', 'a staircase with 5 steps'). To build "
-        f"anything else, describe it as a part program of boxes, cylinders and other "
-        f"primitives and build it with `--generator file-parts` (docs/generators.md); or "
-        f"bring your own mesh with `--mesh FILE` (generator 'file'), or use a text-to-3D "
-        f"generator ('meshy' or 'http')."
+        f"anything else, let a language model write it as a part program with "
+        f"`--generator parts --vlm gemini|openai|anthropic` (needs its API key), write the "
+        f"part program yourself and build it with `--parts FILE` (docs/generators.md), "
+        f"bring your own mesh with `--mesh FILE`, or use a text-to-3D generator ('meshy' "
+        f"or 'http')."
     )
 
 
@@ -399,10 +416,15 @@ def _find_category(words: list[str], counted: set[int]) -> tuple[int, int, str] 
         hints = [(i, i + 1, w) for i, w in enumerate(words) if w in HINTS]
         return hints[0] if hints else None
 
+    # where a chosen name ends right before another, unless a longer name runs across
+    # the join ("a toy rocket ship": "rocket ship")
+    joins = {start for start, _, _ in chosen} - {k for s, e, _ in matches for k in range(s + 1, e)}
+
     def rank(match: tuple[int, int, str]) -> tuple[int, int, int]:
         start, end, _ = match
         is_counted = int(any(i in counted for i in range(start, end)))
-        modifier = end < len(words) and words[end] in _MODIFIER_AFTER
+        # "a pedestal dining table": a name right before another names what the object is like
+        modifier = end < len(words) and (words[end] in _MODIFIER_AFTER or end in joins)
         return (is_counted or modifier, int(_after_preposition(words, start)), start)
 
     return min(chosen, key=rank)

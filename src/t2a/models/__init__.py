@@ -22,6 +22,7 @@ from t2a.models.plan import AssemblyPlan, Component
 from t2a.models.voxels import VoxelGrid
 
 if TYPE_CHECKING:
+    from t2a.models.edit import EditPlan, EditStep, StackFill
     from t2a.models.execution import ComponentResult, ExecutionReport
     from t2a.models.feasibility import (
         STEPS,
@@ -61,6 +62,9 @@ _LAZY = {
     "ComponentResult": "t2a.models.execution",
     "ExecutionReport": "t2a.models.execution",
     "Images": "t2a.models.images",
+    "EditPlan": "t2a.models.edit",
+    "EditStep": "t2a.models.edit",
+    "StackFill": "t2a.models.edit",
 }
 
 __getattr__, __dir__ = lazy_exports(__name__, _LAZY)
@@ -80,6 +84,8 @@ __all__ = [
     "ComponentResult",
     "ConnectionLoad",
     "Direction",
+    "EditPlan",
+    "EditStep",
     "Exchange",
     "ExecutionReport",
     "FaceRegion",
@@ -96,6 +102,7 @@ __all__ = [
     "Overhang",
     "Segment",
     "StabilityReport",
+    "StackFill",
     "Step",
     "T2AModel",
     "Turntable",

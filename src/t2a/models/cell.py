@@ -125,6 +125,10 @@ class Cell(T2AModel):
     stand whose top is 2 cm above the plate, so the last panel is still
     picked above the plate. When the stack is empty the program waits for the
     operator to refill it and say so on digital input ``s1_refill_input``.
+    The S0 feeder holds ``s0_count`` cubes (100 by default, a 0.1 m³ magazine
+    of 10 cm cubes); it presents each cube at ``s0_pose`` and takes returned
+    cubes back at the same pose (`t2a.edit_plan`, `t2a.disassembly_plan`). A
+    return to a full stack or feeder waits for the operator to empty it.
 
     With a ``turntable`` (the default) the build plate is its round top
     (``turntable.radius``, ``plate_thickness`` thick) and turns with it;
@@ -147,6 +151,12 @@ class Cell(T2AModel):
     s0_pose: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(
         default=np.array([0.75, -0.55, 0.05, 0.0, 0.0, 0.0]),
         description="cube pick pose (S0 feeder)",
+    )
+    s0_count: int = Field(
+        default=100,
+        ge=1,
+        description="cubes the S0 feeder holds when full; an edit or a disassembly returns "
+        "cubes into it at s0_pose until it is full",
     )
     s1_pose: Annotated[np.ndarray, Array(np.float64, (6,))] = Field(
         default=np.array([-0.75, -0.55, 0.52, 0.0, 0.0, 0.0]),

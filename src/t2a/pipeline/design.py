@@ -24,7 +24,8 @@ from t2a.errors import FeasibilityError, RenderError, StageError, T2AError
 from t2a.models import AssemblyPlan, Assignment, LabeledFaces, Mesh, VoxelGrid
 from t2a.models.images import Images
 from t2a.pipeline.logdir import new_log_dir
-from t2a.pipeline.options import DesignOptions
+from t2a.pipeline.options import PARTS_FILE, DesignOptions, assigner_call, generator_call
+from t2a.providers.log import LOG_NAME
 
 if TYPE_CHECKING:
     from t2a.pipeline.scale import ScaleChoice
@@ -174,7 +175,10 @@ class Design:
                 raw = t2a.load_mesh(mesh_path)
             else:
                 raw = t2a.generate(
-                    self.prompt, generator=opts.generator, seed=opts.seed, **opts.generator_options
+                    self.prompt,
+                    generator=opts.generator,
+                    seed=opts.seed,
+                    **generator_call(opts, self._log_dir),
                 )
             self.source_mesh = raw
         with self._stage("normalize", progress):
@@ -197,7 +201,7 @@ class Design:
                 grid=self.grid,
                 mesh=self.mesh,
                 renderer=opts.renderer,
-                **self._assigner_options(opts.assigner),
+                **assigner_call(opts, opts.assigner, self._log_dir),
             )
             self.history = t2a.History(first)
         self._plan_and_check(progress, replan=False)
@@ -219,16 +223,6 @@ class Design:
         return Images(
             view=renderer.render_mesh(self.mesh, size=size), labels=views.images, label_views=views
         )
-
-    def _assigner_options(self, method: str) -> dict[str, Any]:
-        opts = dict(self.options.assigner_options)
-        if method == "vlm":
-            if self.options.vlm:
-                opts.setdefault("provider", self.options.vlm)
-            if self.options.model:
-                opts.setdefault("model", self.options.model)
-            opts.setdefault("log", self._log_dir / "vlm_log.jsonl")
-        return opts
 
     def _plan_and_check(self, progress: Progress, *, replan: bool) -> None:
         import t2a
@@ -300,7 +294,7 @@ class Design:
             grid=self.grid,
             mesh=self.mesh,
             renderer=self.options.renderer,
-            **self._assigner_options(method),
+            **assigner_call(self.options, method, self._log_dir),
         )
         self.history.push(revised)
         self._plan_and_check(progress or _quiet, replan=True)
@@ -488,7 +482,13 @@ class Design:
     @property
     def vlm_log(self) -> Path:
         """Where this design's model exchanges are logged until it is saved."""
-        return self._log_dir / "vlm_log.jsonl"
+        return self._log_dir / LOG_NAME
+
+    @property
+    def part_program(self) -> Path:
+        """Where this design's part program is kept until it is saved (generators
+        ``parts`` and ``file-parts``; the file exists only for them)."""
+        return self._log_dir / PARTS_FILE
 
     def __del__(self) -> None:
         shutil.rmtree(getattr(self, "_log_dir", ""), ignore_errors=True)
@@ -529,7 +529,7 @@ def _checked_options(options: dict[str, Any]) -> DesignOptions:
     get_generator(opts.generator)
     get_renderer(opts.renderer)
     get_assigner(opts.assigner)
-    if opts.assigner == "vlm" and opts.vlm is not None:
+    if opts.vlm is not None and (opts.assigner == "vlm" or opts.generator == "parts"):
         get_vlm(opts.vlm)
     return opts
 

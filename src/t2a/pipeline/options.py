@@ -16,10 +16,16 @@ from t2a.models.base import T2AModel
 from t2a.models.loads import LoadCase
 from t2a.pipeline.use_loads import UseLoads
 
-__all__ = ["DEFAULT_CUBES", "DesignOptions"]
+__all__ = ["DEFAULT_CUBES", "PARTS_FILE", "DesignOptions", "assigner_call", "generator_call"]
 
 #: Cubes across the largest extent that a run aims at when no scale is asked for.
 DEFAULT_CUBES = 10
+#: File name of a run's part program (generators ``parts`` and ``file-parts``).
+PARTS_FILE = "parts.json"
+#: Generators that talk to a `vlm` provider: they get the run's provider, model and log.
+_MODEL_GENERATORS = ("parts",)
+#: Generators that record the part program they built.
+_PROGRAM_GENERATORS = ("parts", "file-parts")
 
 
 class DesignOptions(T2AModel):
@@ -60,7 +66,9 @@ class DesignOptions(T2AModel):
     renderer: str = "default"
     image_size: int = Field(default=1024, ge=64, le=4096)
     assigner: str = "heuristic"
-    vlm: str | None = Field(default=None, description="VLM provider for the vlm assigner")
+    vlm: str | None = Field(
+        default=None, description="VLM provider for the vlm assigner and the parts generator"
+    )
     model: str | None = Field(default=None, description="model name for the provider")
     assigner_options: dict[str, Any] = Field(default_factory=dict)
     component: str = "panel"
@@ -138,6 +146,38 @@ class DesignOptions(T2AModel):
     def cube_edge(self) -> float:
         """The structural cube edge in force, metres."""
         return self.library.cube_edge
+
+
+def generator_call(options: DesignOptions, log_dir: Path) -> dict[str, Any]:
+    """The generator's options for one run: the given ones, plus where a model-writing
+    generator logs its exchanges (``log_dir``'s ``vlm_log.jsonl``) and records its
+    program (``parts.json``), and the run's ``vlm`` and ``model`` as its provider and
+    model unless the generator options name them."""
+    call = dict(options.generator_options)
+    if options.generator in _PROGRAM_GENERATORS:
+        call.setdefault("record", log_dir / PARTS_FILE)
+    if options.generator in _MODEL_GENERATORS:
+        _model_defaults(options, call, log_dir)
+    return call
+
+
+def assigner_call(options: DesignOptions, method: str, log_dir: Path) -> dict[str, Any]:
+    """The assigner's options for one run: the given ones and, for ``vlm``, the run's
+    provider, model and log as defaults."""
+    call = dict(options.assigner_options)
+    if method == "vlm":
+        _model_defaults(options, call, log_dir)
+    return call
+
+
+def _model_defaults(options: DesignOptions, call: dict[str, Any], log_dir: Path) -> None:
+    from t2a.providers.log import LOG_NAME
+
+    if options.vlm:
+        call.setdefault("provider", options.vlm)
+    if options.model:
+        call.setdefault("model", options.model)
+    call.setdefault("log", log_dir / LOG_NAME)
 
 
 def _refuse(field: str, value: Any, message: str) -> None:

@@ -16,6 +16,7 @@ A run folder holds (see ``docs/pipeline.md``)::
                      none when the check was skipped)
     simulation.json  the last simulation's measurements (after `t2a simulate`)
     vlm_log.jsonl    every model exchange (never an API key)
+    parts.json       the part program the mesh was built from (generators parts, file-parts)
     report.html      what a person reads
 
 Every file is serialized from one value, the design's
@@ -40,7 +41,7 @@ from t2a.errors import RunFolderError, T2AError
 from t2a.models import LabeledFaces, VoxelGrid
 from t2a.models.images import Images
 from t2a.pipeline.meshfile import mesh_from_glb
-from t2a.pipeline.options import DesignOptions
+from t2a.pipeline.options import PARTS_FILE, DesignOptions
 from t2a.pipeline.runlock import lock_run
 from t2a.pipeline.runstate import FORMAT, FORMAT_VERSION, run_state
 from t2a.pipeline.runswap import (
@@ -291,6 +292,8 @@ def _read_design(cls: type[Design], folder: Path) -> Design:
         ) from None
     if (folder / "vlm_log.jsonl").exists():
         shutil.copyfile(folder / "vlm_log.jsonl", design.vlm_log)
+    if (folder / PARTS_FILE).exists():
+        shutil.copyfile(folder / PARTS_FILE, design.part_program)
     design.saved_as = (folder, _digest((folder / "design.json").read_bytes()))
     design.remember_checks()
     return design

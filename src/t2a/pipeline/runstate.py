@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 from t2a.models import AssemblyPlan, LabeledFaces, Mesh, VoxelGrid
 from t2a.models.images import Images
-from t2a.pipeline.options import DesignOptions
+from t2a.pipeline.options import PARTS_FILE, DesignOptions
 
 if TYPE_CHECKING:
     from t2a.pipeline.design import Design
@@ -52,6 +52,8 @@ class RunState:
         summary: `Design.summary`.
         timings: seconds per stage.
         vlm_log: the model exchanges (JSON lines), or None when there were none.
+        part_program: the part program the mesh was built from (``parts.json``), or
+            None when the generator wrote none.
     """
 
     prompt: str
@@ -71,6 +73,7 @@ class RunState:
     summary: dict[str, Any]
     timings: dict[str, float]
     vlm_log: bytes | None
+    part_program: bytes | None = None
 
     @property
     def assignment(self) -> Any:
@@ -142,6 +145,8 @@ class RunState:
             out["simulation.json"] = self.simulation_json()
         if self.vlm_log is not None:
             out["vlm_log.jsonl"] = self.vlm_log
+        if self.part_program is not None:
+            out[PARTS_FILE] = self.part_program
         out["design.json"] = json.dumps(self.design_json(label_files), indent=1).encode("utf-8")
         return out
 
@@ -184,4 +189,5 @@ def run_state(design: Design, *, force_program: bool = False) -> RunState:
         summary=design.summary(),
         timings=dict(design.timings),
         vlm_log=design.vlm_log.read_bytes() if design.vlm_log.exists() else None,
+        part_program=(design.part_program.read_bytes() if design.part_program.exists() else None),
     )

@@ -49,6 +49,7 @@ T2A_FILES = (
     "program.script",
     "simulation.json",
     "vlm_log.jsonl",
+    "parts.json",
     "report.html",
     ".*.tmp",  # a write_atomic temporary left by a killed write
 )

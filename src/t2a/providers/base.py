@@ -128,7 +128,9 @@ def api_key(variables: tuple[str, ...], provider: str) -> str:
     raise ProviderError(
         f"the {provider} provider needs an API key: set the environment variable "
         f"{variables[0]} (read from {names}), or name another variable with the "
-        f"api_key_env option. Without a key, use method='heuristic' or provider='replay'."
+        f"api_key_env option. Without a key, answer from a recording (provider='replay', "
+        f"recording=a run's vlm_log.jsonl) or work offline: the heuristic assigner "
+        f"(method='heuristic'), the parametric or file-parts generator."
     )
 
 

@@ -30,7 +30,8 @@ class LogEntry(BaseModel):
 
     Attributes:
         time: when the call finished, ISO 8601 in UTC.
-        task: ``"parts"``, ``"labels"`` or ``"feedback"`` (None outside the tasks).
+        task: the `vlm` assigner's ``"parts"``, ``"labels"`` or ``"feedback"``, the
+            `parts` generator's ``"program"``, or None outside those tasks.
         provider: the `vlm` backend's name.
         model: the model name the provider was asked for.
         system: the system text sent.

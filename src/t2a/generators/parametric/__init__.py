@@ -25,9 +25,13 @@ from t2a.generators.parametric import (
     ladders,
     letters,
     lighting,
+    monuments,
+    outdoor,
     seating,
     storage,
     tables,
+    toys,
+    trays,
     vessels,
 )
 from t2a.generators.parametric.parts import PartsBuilder
@@ -70,6 +74,18 @@ BUILDERS: dict[str, Builder] = {
     "cabinet": cabinets.cabinet,
     "ladder": ladders.ladder,
     "mug": drinkware.mug,
+    "fence": outdoor.fence,
+    "bridge": outdoor.bridge,
+    "sign": outdoor.sign,
+    "wishing well": outdoor.well,
+    "castle": monuments.castle,
+    "column": monuments.column,
+    "windmill": monuments.windmill,
+    "vehicle": toys.vehicle,
+    "boat": toys.boat,
+    "rocket": toys.rocket,
+    "snowman": toys.snowman,
+    "tray": trays.tray,
 }
 
 assert set(BUILDERS) == set(CATEGORIES)
@@ -100,6 +116,18 @@ OPTIONAL_PARTS: dict[str, frozenset[str]] = {
     "cabinet": frozenset({"doors", "drawers"}),
     "ladder": frozenset(),
     "mug": frozenset({"handles"}),
+    "fence": frozenset(),
+    "bridge": frozenset(),
+    "sign": frozenset(),
+    "wishing well": frozenset(),
+    "castle": frozenset({"doors"}),  # its gate
+    "column": frozenset(),
+    "windmill": frozenset({"doors"}),
+    "vehicle": frozenset(),
+    "boat": frozenset(),
+    "rocket": frozenset(),
+    "snowman": frozenset(),
+    "tray": frozenset({"handles"}),
 }
 
 #: Category -> features it always has (asking for them is fine, refusing them is ignored).
@@ -107,6 +135,7 @@ BUILT_PARTS: dict[str, frozenset[str]] = {
     **{c: frozenset({"legs"} if c in _LEGGED else set()) for c in CATEGORIES},
     "bed": frozenset({"legs"}),
     "ladder": frozenset({"stretchers"}),  # its rungs
+    "vehicle": frozenset({"wheels"}),
 }
 
 assert set(OPTIONAL_PARTS) == set(CATEGORIES)

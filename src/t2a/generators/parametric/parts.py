@@ -1,11 +1,12 @@
 """`PartsBuilder`: a mesh assembled from named solid primitives.
 
-Every primitive is a closed triangle mesh (box, cylinder, frustum, rod, or a
-revolved profile) added under a part name; `PartsBuilder.build` concatenates
-them into one `t2a.Mesh` whose ``face_part`` says which part each face belongs
-to. Pieces may touch or overlap (a multi-body mesh), as real generators'
-output does. Coordinates are metres in the object frame: z up, x across the
-object's width, y along its depth (front is -y), origin under its centre.
+Every primitive is a closed triangle mesh (box, cylinder, frustum, rod, a
+revolved profile, or a prism or loft between convex polygons) added under a
+part name; `PartsBuilder.build` concatenates them into one `t2a.Mesh` whose
+``face_part`` says which part each face belongs to. Pieces may touch or
+overlap (a multi-body mesh), as real generators' output does. Coordinates
+are metres in the object frame: z up, x across the object's width, y along
+its depth (front is -y), origin under its centre.
 """
 
 from __future__ import annotations
@@ -172,6 +173,70 @@ class PartsBuilder:
         """An open, thin-walled vertical tube or cone wall (outer radius r0 at z0, r1 at z1)."""
         t = float(thickness)
         self.revolve(part, [(r0 - t, z0), (r0, z0), (r1, z1), (r1 - t, z1)], xy)
+
+    def prism(self, part: str, polygon: Profile, start: float, end: float, axis: str = "y") -> None:
+        """A straight prism: a convex polygon extruded along a coordinate axis.
+
+        Args:
+            part: the part name.
+            polygon: the convex cross-section, (u, v) points in metres in the plane
+                across ``axis``: (x, z) for "y", (y, z) for "x", (x, y) for "z".
+            start: where the prism begins along ``axis`` (metres).
+            end: where it ends.
+            axis: "x", "y" or "z".
+        """
+        ring = np.asarray(polygon, dtype=np.float64)
+        self.loft(part, ring, start, ring, end, axis)
+
+    def loft(
+        self,
+        part: str,
+        lower: Profile,
+        start: float,
+        upper: Profile,
+        end: float,
+        axis: str = "z",
+    ) -> None:
+        """A solid between two convex polygons with as many corners, joined corner to corner.
+
+        A hull (a wide deck outline over a narrow keel), a tapered fin or an
+        octagonal tower is one loft.
+
+        Args:
+            part: the part name.
+            lower: the cross-section at ``start``, (u, v) points in metres (see `prism`).
+            start: its position along ``axis``.
+            upper: the cross-section at ``end``, corner i joined to ``lower``'s corner i.
+            end: its position along ``axis``.
+            axis: "x", "y" or "z", the direction the solid runs.
+        """
+        a, b = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
+        if a.shape != b.shape or a.ndim != 2 or a.shape[1] != 2 or len(a) < 3:
+            raise ValueError(
+                f"a loft joins two polygons of 3 or more (u, v) corners with as many "
+                f"corners each, got {a.shape} and {b.shape}"
+            )
+        n = len(a)
+        slots = {"x": (1, 2, 0), "y": (0, 2, 1), "z": (0, 1, 2)}[axis]
+        vertices = np.zeros((2 * n, 3))
+        for ring, at, rows in ((a, start, slice(0, n)), (b, end, slice(n, 2 * n))):
+            vertices[rows, slots[0]], vertices[rows, slots[1]] = ring[:, 0], ring[:, 1]
+            vertices[rows, slots[2]] = at
+        i = np.arange(n)
+        j = (i + 1) % n
+        fan = np.arange(1, n - 1)
+        faces = np.vstack(
+            [
+                np.column_stack([np.zeros(n - 2, dtype=np.int64), fan + 1, fan]),  # start cap
+                np.column_stack([np.full(n - 2, n), n + fan, n + fan + 1]),  # end cap
+                np.column_stack([i, j, n + j]),
+                np.column_stack([i, n + j, n + i]),
+            ]
+        ).astype(np.int64)
+        v = vertices[faces]
+        if np.einsum("ij,ij->i", v[:, 0], np.cross(v[:, 1], v[:, 2])).sum() < 0:
+            faces = faces[:, ::-1]  # wound inwards: turn every face over
+        self.add(part, vertices, faces)
 
     def rod(self, part: str, start: Point, end: Point, radius: float) -> None:
         """A round rod (cylinder) between two points, for slanted legs and rails."""

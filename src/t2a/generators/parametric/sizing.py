@@ -18,7 +18,7 @@ import numpy as np
 from t2a.errors import PromptError
 from t2a.generators.prompt import ObjectRequest
 
-__all__ = ["LIMITS", "Dims", "resolve", "uniform"]
+__all__ = ["LIMITS", "Dims", "count", "resolve", "uniform"]
 
 Range = tuple[float, float]
 
@@ -48,6 +48,20 @@ LIMITS: dict[str, tuple[Range, Range, Range]] = {
     "cabinet": ((0.3, 3.0), (0.25, 1.2), (0.3, 2.5)),
     "ladder": ((0.25, 1.0), (0.06, 1.5), (0.5, 5.0)),
     "mug": ((0.06, 0.6), (0.06, 0.6), (0.06, 0.6)),
+    # the families of outdoor.py, monuments.py, toys.py and trays.py
+    "fence": ((0.3, 10.0), (0.04, 0.6), (0.2, 2.5)),
+    "bridge": ((0.5, 10.0), (0.2, 4.0), (0.15, 5.0)),
+    "sign": ((0.15, 6.0), (0.05, 2.0), (0.2, 6.0)),
+    "wishing well": ((0.3, 4.0), (0.3, 4.0), (0.3, 5.0)),
+    "castle": ((0.3, 8.0), (0.3, 8.0), (0.2, 5.0)),
+    "column": ((0.1, 2.0), (0.1, 2.0), (0.2, 6.0)),
+    "windmill": ((0.3, 8.0), (0.2, 6.0), (0.4, 10.0)),
+    # toy size unless stated; a stated size may be a real one (a car 4.5 m long)
+    "vehicle": ((0.1, 10.0), (0.05, 3.0), (0.05, 4.5)),
+    "boat": ((0.15, 10.0), (0.06, 4.0), (0.05, 10.0)),
+    "rocket": ((0.05, 3.0), (0.05, 3.0), (0.2, 6.0)),
+    "snowman": ((0.1, 3.0), (0.1, 3.0), (0.2, 4.0)),
+    "tray": ((0.1, 1.5), (0.1, 1.2), (0.015, 0.3)),
 }
 
 _WORDS = {"width": "wide", "depth": "deep", "height": "tall"}
@@ -88,6 +102,22 @@ def uniform(rng: np.random.Generator, lo: float, hi: float) -> float:
     return float(rng.uniform(lo, hi))
 
 
+def count(request: ObjectRequest, name: str, default: int, lo: int, hi: int) -> int:
+    """The prompt's count of ``name`` ("6 posts" -> 6), else ``default``.
+
+    Raises:
+        PromptError: the prompt asks for fewer than ``lo`` or more than ``hi`` of
+            them for its category; the message names the range to ask for.
+    """
+    value = request.counts.get(name, default)
+    if not lo <= value <= hi:
+        raise PromptError(
+            f"{request.text!r} asks for {value} {name}; the parametric generator builds a "
+            f"{request.category} with {lo} to {hi} {name}. Ask for a number in that range"
+        )
+    return int(value)
+
+
 def resolve(
     request: ObjectRequest,
     rng: np.random.Generator,
@@ -98,6 +128,8 @@ def resolve(
     round_: bool = False,
     primary: str = "height",
     depth_is_height: bool = False,
+    lengthwise: bool = False,
+    across: bool = False,
 ) -> Dims:
     """Draw the overall size of an object and apply the prompt's words and sizes.
 
@@ -111,6 +143,11 @@ def resolve(
         primary: the dimension a bare size ("a 30 inch stool") gives; the
             other dimensions scale with it.
         depth_is_height: "deep" and a stated depth mean height (bowls, bins).
+        lengthwise: the object is long along x (a fence, a tray): next to a stated
+            length, a stated width is its depth ("45 cm long and 30 cm wide").
+        across: more than lengthwise, its width is always across its length (a
+            bridge, a car, a boat): "wide", "narrow" and a stated width give its
+            depth (y); "long" and a stated length its extent along x.
 
     Returns:
         The `Dims`.
@@ -125,8 +162,12 @@ def resolve(
     sizes = dict(request.sizes)
     if depth_is_height and "depth" in sizes and "height" not in sizes:
         sizes["height"] = sizes.pop("depth")
+    if across and "width" in sizes and "depth" not in sizes:
+        sizes["depth"] = sizes.pop("width")
     for word in request.adjectives:
         scales = dict(_WORD_SCALES.get(word, {}))
+        if across and word in ("wide", "narrow"):
+            scales = {"depth": scales["width"]}
         if depth_is_height and word == "deep":
             scales = {"height": 1.5}
         if round_ and "width" in scales and "depth" not in scales:
@@ -143,6 +184,8 @@ def resolve(
     if "diameter" in sizes:
         dims["width"] = dims["depth"] = sizes.pop("diameter")
         stated |= {"width", "depth"}
+    if lengthwise and {"length", "width"} <= sizes.keys() and "depth" not in sizes:
+        sizes["depth"] = sizes.pop("width")
     if "length" in sizes:
         sizes.setdefault("width", sizes.pop("length"))
     for name in ("width", "depth", "height"):
@@ -152,14 +195,15 @@ def resolve(
             if round_ and name in ("width", "depth"):
                 dims["width"] = dims["depth"] = sizes[name]
                 stated |= {"width", "depth"}
-    _check_limits(request, dims, stated, round_)
+    _check_limits(request, dims, stated, round_, across)
     return Dims(dims["width"], dims["depth"], dims["height"], frozenset(stated))
 
 
 def _check_limits(
-    request: ObjectRequest, dims: dict[str, float], stated: set[str], round_: bool
+    request: ObjectRequest, dims: dict[str, float], stated: set[str], round_: bool, across: bool
 ) -> None:
     """Refuse stated sizes outside the category's `LIMITS`; bring unstated ones inside."""
+    words = {"width": "long", "depth": "wide", "height": "tall"} if across else _WORDS
     limits = LIMITS.get(request.category)
     if limits is None:
         return
@@ -173,8 +217,8 @@ def _check_limits(
         if not lo - 1e-9 <= value <= hi + 1e-9:
             what = request.category
             raise PromptError(
-                f"{request.text!r} asks for a {what} {value:.3g} m {_WORDS[name]}; the "
-                f"parametric generator builds a {what} {lo:g} to {hi:g} m {_WORDS[name]}: "
+                f"{request.text!r} asks for a {what} {value:.3g} m {words[name]}; the "
+                f"parametric generator builds a {what} {lo:g} to {hi:g} m {words[name]}: "
                 f"{'smaller, its parts no longer fit' if value < lo else 'no real one is larger'}"
                 f". Ask for a size in that range; for a model at another scale, build it at "
                 f"full size and scale it with t2a.normalize(mesh, height=...)"

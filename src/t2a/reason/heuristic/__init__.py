@@ -1,11 +1,14 @@
 """The `heuristic` assigner and what it knows, one concept a module.
 
 - `assigner`: `HeuristicAssigner`, the offline default (steps 1 and 2 of the paper).
-- `objects`: the table of object functions (which parts of an object need panels).
+- `objects`: the table of object functions (which parts of an object need panels);
+  `objects_built` its built things (beds, cabinets, stairs, houses...); `parts`
+  the shape of its entries.
 - `recognize`: which object of the table a prompt asks for.
 - `descriptors`: geometric descriptors of labeled regions (what it sees).
 - `locate`: the finders that locate a part on the labeled faces (`seating`: seats,
-  backrests and armrests; `found`: what a finder returns).
+  backrests and armrests; `locate_more`: treads, rungs, roofs, fronts, mattresses...;
+  `found`: what a finder returns).
 - `request`, `cues`, `reader`: a feedback request, the words it is read by, its reading.
 - `revise`: a request applied to the object's parts (task 3).
 """

@@ -58,12 +58,18 @@ class Descriptors:
             height reached along at least 40% of the region's edge on that side.
         rise_side: (n,) index into `DIRECTIONS` (``+x``, ``-x``, ``+y``, ``-y``) of the side
             of that highest rise, seen from the region; -1 when ``rise`` is 0.
+        held: (n,) for upward regions, how high the object stands above the region's
+            edge on both of two opposite sides (the lower of the two rises, on the
+            pair of sides where it is highest): a rung between two rails; metres,
+            0 for other regions.
         mirror_x: (n,) index of the region mirrored across the plane x = axis x, or -1.
         mirror_y: (n,) index of the region mirrored across the plane y = axis y, or -1.
         layer_radius: (nz,) widest horizontal distance from the axis of the object's
             cubes in each layer of cubes, metres (0 for an empty layer).
         layer_z: (nz,) height of each layer's centre above the object's bottom, metres.
         layers: (n, 2) lowest and highest layer index each region's faces touch.
+        extent: (n, 3) how many cubes each region's faces span along x, y and z
+            (1 across its own plane): a strip across x is ``(k, 1, 1)``.
         footprint: area the object covers on the ground seen from above, m².
         size: (3,) the object's extent along x, y, z, metres.
         pitch: cube edge, metres.
@@ -85,11 +91,13 @@ class Descriptors:
     exposed: np.ndarray
     rise: np.ndarray
     rise_side: np.ndarray
+    held: np.ndarray
     mirror_x: np.ndarray
     mirror_y: np.ndarray
     layer_radius: np.ndarray
     layer_z: np.ndarray
     layers: np.ndarray
+    extent: np.ndarray
     footprint: float
     size: np.ndarray
     pitch: float
@@ -331,7 +339,7 @@ def describe(faces: LabeledFaces, grid: VoxelGrid | None = None) -> Descriptors:
         [np.minimum.reduceat(idx[:, 2], starts), np.maximum.reduceat(idx[:, 2], starts)], axis=1
     )
 
-    rise, rise_side = _rises(idx, fdir, rid, n, occ)
+    rise, rise_side, held = _rises(idx, fdir, rid, n, occ)
     mirror_x = _mirrors(direction, centroid, area, axis_xy, 0, pitch)
     mirror_y = _mirrors(direction, centroid, area, axis_xy, 1, pitch)
     return Descriptors(
@@ -351,11 +359,13 @@ def describe(faces: LabeledFaces, grid: VoxelGrid | None = None) -> Descriptors:
         exposed=exposed,
         rise=pitch * rise,
         rise_side=rise_side,
+        held=pitch * held,
         mirror_x=mirror_x,
         mirror_y=mirror_y,
         layer_radius=body.layer_radius,
         layer_z=body.layer_z,
         layers=layers,
+        extent=span,
         footprint=body.footprint,
         size=pitch * (body.occupied.max(axis=0) - body.occupied.min(axis=0) + 1),
         pitch=pitch,
@@ -368,9 +378,10 @@ _RISE_SHARE = 0.4
 
 def _rises(
     idx: np.ndarray, fdir: np.ndarray, rid: np.ndarray, n: int, occ: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per region: the rise (cubes) along its upward faces' edge on its highest side,
-    and that side's direction index (-1 for none); see `Descriptors.rise`.
+    that side's direction index (-1 for none), and the rise held on both of two
+    opposite sides; see `Descriptors.rise` and `Descriptors.held`.
 
     For an upward face on the region's edge towards a horizontal side, the rise is
     how many layers above the face the highest cube of its own column or of the
@@ -388,8 +399,7 @@ def _rises(
     owner = -np.ones(occ.shape, dtype=np.int64)
     owner[f[:, 0], f[:, 1], f[:, 2]] = owner_id
     own = highest[f[:, 0], f[:, 1], f[:, 2] + 1]
-    best = np.zeros(n)
-    side = -np.ones(n, dtype=np.int64)
+    per_side = np.zeros((4, n))
     for dd in range(4):
         nb = f + NORMALS[dd].astype(np.int64)
         inside = (nb[:, 0] >= 0) & (nb[:, 0] < nx) & (nb[:, 1] >= 0) & (nb[:, 1] < ny)
@@ -402,11 +412,11 @@ def _rises(
         order = np.lexsort((rise, who))
         regions, start, count = np.unique(who[order], return_index=True, return_counts=True)
         pick = start + np.floor((count - 1) * (1 - _RISE_SHARE)).astype(np.int64)
-        h = rise[order][pick].astype(float)
-        higher = h > best[regions]
-        best[regions[higher]] = h[higher]
-        side[regions[higher]] = dd
-    return best, side
+        per_side[dd, regions] = rise[order][pick]
+    best = per_side.max(axis=0)
+    side = np.where(best > 0, per_side.argmax(axis=0), -1)
+    held = np.maximum(per_side[0:2].min(axis=0), per_side[2:4].min(axis=0))
+    return best, side, held
 
 
 def _mirrors(

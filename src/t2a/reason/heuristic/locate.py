@@ -9,7 +9,8 @@ Thresholds are in cubes (``pitch``) or fractions of the object's height, so
 the rules hold at any resolution of about five cubes across or more.
 
 The finders of seating (seat, backrest, armrest) are in
-`t2a.reason.heuristic.seating`; what a finder returns (`Located`, `tiers`) is
+`t2a.reason.heuristic.seating`, those of built things (treads, rungs, roofs,
+fronts...) in `t2a.reason.heuristic.locate_more`; what a finder returns (`Located`, `tiers`) is
 in `t2a.reason.heuristic.found`. `Locator` dispatches to the `FINDERS` table
 and the finders call back into it for the parts they depend on.
 """
@@ -20,7 +21,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from t2a.reason.heuristic import seating
+from t2a.reason.heuristic import locate_more, seating
 from t2a.reason.heuristic.descriptors import Descriptors
 from t2a.reason.heuristic.found import Located, tiers
 from t2a.reason.heuristic.found import found as _found
@@ -409,4 +410,5 @@ FINDERS: dict[str, Callable[[Locator], Located]] = {
     "shade": _shade,
     "pole": _pole,
     "lamp_base": _lamp_base,
+    **locate_more.FINDERS,
 }

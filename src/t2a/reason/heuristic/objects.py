@@ -6,11 +6,15 @@ and why, which parts do not, and the words people use for the object and its
 parts. Each part names a *finder*: the geometric rule in `t2a.reason.heuristic.locate`
 that finds the part on labeled faces without reading any part name.
 `t2a.reason.heuristic.recognize` finds the object a prompt asks for.
+`OBJECTS` is the one public table: the everyday objects here and the built
+things (beds, cabinets, stairs, houses...) of `t2a.reason.heuristic.objects_built`.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from t2a.reason.heuristic.objects_built import BUILT
+from t2a.reason.heuristic.parts import ObjectFunction, PartFunction
+from t2a.reason.heuristic.parts import part as _p
 
 __all__ = [
     "GENERIC",
@@ -20,74 +24,6 @@ __all__ = [
     "PartFunction",
     "known_objects",
 ]
-
-
-@dataclass(frozen=True)
-class PartFunction:
-    """One part of an object.
-
-    Attributes:
-        name: the part's name as reported in `t2a.Assignment.parts` ("seat").
-        finder: the geometric rule that finds it (a key of `t2a.reason.heuristic.locate.FINDERS`).
-        panel: True when the part needs a panel for the object to do its job.
-        why: one sentence: what the part does and why it needs (or not) a surface.
-        words: canonical part words (keys of `PART_WORDS`) a person may call it by.
-        stacked: True when the part is a stack of levels (a shelf's boards): then
-            "the top" or "the bottom one" said of the object means its top or bottom level.
-    """
-
-    name: str
-    finder: str
-    panel: bool
-    why: str
-    words: tuple[str, ...]
-    stacked: bool = False
-
-
-@dataclass(frozen=True)
-class ObjectFunction:
-    """What an object is for, part by part.
-
-    Attributes:
-        name: the object's name ("chair").
-        words: nouns and noun phrases that name it (lower case, singular).
-        purpose: one sentence on what the object is for.
-        parts: its parts, panel parts first.
-        uses: words (lower case, singular) of what the object is for ("sit", "book"):
-            a prompt that names no object but one of these asks for it.
-    """
-
-    name: str
-    words: tuple[str, ...]
-    purpose: str
-    parts: tuple[PartFunction, ...]
-    uses: tuple[str, ...] = ()
-
-    @property
-    def panel_parts(self) -> tuple[PartFunction, ...]:
-        """The parts that need a panel."""
-        return tuple(p for p in self.parts if p.panel)
-
-    def part(self, word: str) -> PartFunction | None:
-        """The part a canonical part word refers to on this object, or None."""
-        for p in self.parts:
-            if p.name == word:
-                return p
-        for p in self.parts:
-            if word in p.words:
-                return p
-        return None
-
-    @property
-    def part_names(self) -> tuple[str, ...]:
-        """Every part name, in table order."""
-        return tuple(p.name for p in self.parts)
-
-
-def _p(
-    name: str, finder: str, panel: bool, why: str, *words: str, stacked: bool = False
-) -> PartFunction:
-    return PartFunction(name, finder, panel, why, (name, *words), stacked)
 
 
 _LEGS = "legs carry the load to the floor; they are structure, and a panel on them serves no use"
@@ -144,7 +80,6 @@ PART_WORDS: dict[str, tuple[str, ...]] = {
         "layer",
         "shelving",
         "compartment",
-        "deck",
         "storey",
         "story",
     ),
@@ -165,6 +100,34 @@ PART_WORDS: dict[str, tuple[str, ...]] = {
     "bottom": ("bottom", "floor", "inner bottom", "inside bottom", "base plate", "underneath"),
     "rim": ("rim", "edge", "lip", "brim", "top edge"),
     "lid": ("lid", "cap"),
+    "mattress": ("mattress", "bed surface", "sleeping surface", "lying surface", "bunk", "berth"),
+    "headboard": ("headboard", "head board", "bedhead", "head end"),
+    "frame": ("frame", "bed frame", "carcass"),
+    "door": ("door", "cabinet door", "cupboard door", "drawer", "drawer front"),
+    "tread": ("tread", "step", "stair", "stair tread", "footstep", "landing"),
+    "riser": ("riser", "stair riser", "kick plate"),
+    "rung": ("rung", "ladder rung", "foot rung"),
+    "rail": (
+        "rail",
+        "stile",
+        "side rail",
+        "ladder rail",
+        "handrail",
+        "hand rail",
+        "railing",
+        "banister",
+        "balustrade",
+        "guardrail",
+    ),
+    "roof": ("roof", "rooftop", "roof top", "gable", "roofing", "ridge"),
+    "deck": ("deck", "walkway", "roadway", "boardwalk", "platform", "wall walk"),
+    "battlement": ("battlement", "crenellation", "merlon", "parapet", "crenel"),
+    "lintel": ("lintel", "keystone", "crown", "header beam"),
+    "pillar": ("pillar", "pier", "jamb", "abutment", "support"),
+    "slat": ("slat", "picket", "plank", "fence board", "paling"),
+    "display": ("display", "sign face", "signboard", "lettering", "message"),
+    "hull": ("hull", "keel"),
+    "handle": ("handle", "grip", "mug handle", "cup handle"),
 }
 
 _SEAT = _p("seat", "seat", True, "the seat carries the sitter and needs a closed flat surface")
@@ -295,8 +258,6 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             "shelving",
             "etagere",
             "rack",
-            "cabinet",
-            "cupboard",
             "display case",
             "storage unit",
             "cubby",
@@ -315,6 +276,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
                 "every tier's board holds things, so each needs a closed surface",
                 "top",
                 "bottom",
+                "deck",
                 stacked=True,
             ),
             _p("side", "sides", False, "the sides only hold the boards up", "wall", "leg"),
@@ -360,7 +322,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
     ),
     ObjectFunction(
         "bowl",
-        ("bowl", "basin", "dish", "salad bowl", "fruit bowl", "serving bowl", "cup", "mug"),
+        ("bowl", "basin", "dish", "salad bowl", "fruit bowl", "serving bowl"),
         "an open vessel that holds food or loose things",
         (
             _p("wall", "outer_walls", True, "the walls hold the contents in", "side"),
@@ -368,6 +330,29 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             *_VESSEL_EDGES,
         ),
         ("fruit", "salad", "soup", "serve"),
+    ),
+    ObjectFunction(
+        "mug",
+        (
+            "mug",
+            "cup",
+            "teacup",
+            "tea cup",
+            "coffee cup",
+            "coffee mug",
+            "tumbler",
+            "beaker",
+            "tankard",
+            "stein",
+        ),
+        "a small vessel to drink from",
+        (
+            _p("wall", "vessel_walls", True, "the walls hold the drink in", "side"),
+            _p("bottom", "inner_bottom", True, "the bottom carries the drink", "base"),
+            _p("handle", "handle", False, "the handle is a grip held in the hand"),
+            *_VESSEL_EDGES,
+        ),
+        ("drink", "coffee", "tea"),
     ),
     ObjectFunction(
         "vase",
@@ -389,8 +374,11 @@ OBJECTS: tuple[ObjectFunction, ...] = (
             "plant pot",
             "pot",
             "flower box",
+            "planter box",
             "window box",
             "raised bed",
+            "flower bed",
+            "garden bed",
             "jardiniere",
         ),
         "an open vessel that holds soil for a plant",
@@ -409,7 +397,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
     ),
     ObjectFunction(
         "box",
-        ("box", "crate", "chest", "storage box", "toy box", "trunk", "container", "tray"),
+        ("box", "crate", "chest", "storage box", "toy box", "trunk", "container"),
         "a closed or open container for storing things",
         (
             _p("wall", "outer_walls", True, "the walls keep the contents in", "side"),
@@ -419,6 +407,7 @@ OBJECTS: tuple[ObjectFunction, ...] = (
         ),
         ("store", "storage", "toy", "keep thing"),
     ),
+    *BUILT,
 )
 
 #: What the heuristic assumes about an object it does not know: its broad top

@@ -97,8 +97,8 @@ def object_for(prompt: str, override: str | None = None) -> tuple[ObjectFunction
     if found is None and (use := recognize_use(prompt)) is not None:
         obj, words = use
         return obj, (
-            f"no object named in {prompt!r}, but {words!r} is what a {obj.name} is for: "
-            f"taken as a {obj.name} ({obj.purpose})"
+            f"no object named in {prompt!r}, but {words!r} is what {_a(obj.name)} is for: "
+            f"taken as {_a(obj.name)} ({obj.purpose})"
         )
     if found is None:
         warnings.warn(
@@ -111,4 +111,9 @@ def object_for(prompt: str, override: str | None = None) -> tuple[ObjectFunction
         return GENERIC, (
             f"no known object in {prompt!r}: assumed the broad top surfaces are what it is used by"
         )
-    return found, f"recognised a {found.name} in {prompt!r}: {found.purpose}"
+    return found, f"recognised {_a(found.name)} in {prompt!r}: {found.purpose}"
+
+
+def _a(name: str) -> str:
+    """The object's name with its article: "a chair", "an arch"."""
+    return ("an " if name[:1] in "aeiou" else "a ") + name

@@ -20,7 +20,7 @@ from t2a.reason.heuristic.found import Located, found
 if TYPE_CHECKING:
     from t2a.reason.heuristic.locate import Locator
 
-__all__ = ["MIN_BACK_CUBES", "armrest", "backrest", "seat"]
+__all__ = ["MIN_BACK_CUBES", "armrest", "backrest", "rising_toward", "seat"]
 
 #: How many cubes the object must stand above a raised surface's edge
 #: (`Descriptors.rise`) for that surface to count as a seat with a back.
@@ -57,8 +57,8 @@ def seat(loc: Locator) -> Located:
     return found(d, idx, why)
 
 
-def _seat_back_side(loc: Locator, regions: tuple[int, ...]) -> int:
-    """Direction index of the side the seat's back rises on, or -1 when it has none."""
+def _back_side(loc: Locator, regions: tuple[int, ...]) -> int:
+    """Direction index of the side a surface's back rises on, or -1 when it has none."""
     d = loc.d
     s = np.array(regions)
     top = s[np.argmax(d.rise[s])]
@@ -66,18 +66,31 @@ def _seat_back_side(loc: Locator, regions: tuple[int, ...]) -> int:
 
 
 def backrest(loc: Locator) -> Located:
-    """The backrest: the faces rising from the seat and facing it up to the back's top.
-
-    The broad face among them (on the side the seat's back rises on, when it has
-    one) with the faces on its plane; when that covers less than half of them (a
-    back at a slant to the cubes is a staircase of narrow faces), all of them.
-    Faces that stop lower than the back's top (the inside of armrests) are not it.
-    """
-    d = loc.d
+    """The backrest: the faces rising from the seat and facing it up to the back's top
+    (`rising_toward`)."""
     got = loc.find("seat")
     if not got:
         return Located((), "there is no seat to find a backrest above")
-    s = np.array(got.regions)
+    return rising_toward(loc, got.regions, "the seat", "the back's top")
+
+
+def rising_toward(loc: Locator, regions: tuple[int, ...], surface: str, top: str) -> Located:
+    """The faces rising from an upward surface and facing it, up to their top.
+
+    The broad face among them (on the side the surface's back rises on, when it
+    has one) with the faces on its plane; when that covers less than half of them
+    (a back at a slant to the cubes is a staircase of narrow faces), all of them.
+    Faces that stop lower than the highest (the inside of armrests, a footboard
+    lower than the headboard) are not it.
+
+    Args:
+        loc: the finders of one object.
+        regions: the upward surface (a seat, a mattress), indices into the regions.
+        surface: what the surface is, for the reason ("the seat").
+        top: what the highest of the rising faces reaches, for the reason ("the back's top").
+    """
+    d = loc.d
+    s = np.array(regions)
     seat_z = float(d.z_mid[s].max())
     seat_xy = np.average(d.centroid[s, :2], axis=0, weights=d.area[s])
     to_seat = seat_xy - d.centroid[:, :2]
@@ -92,11 +105,11 @@ def backrest(loc: Locator) -> Located:
         & (facing >= 0.5)
     )
     if not rising.any():
-        return Located((), f"nothing rises above the seat at {seat_z:.2f} m facing it")
+        return Located((), f"nothing rises above {surface} at {seat_z:.2f} m facing it")
     back_top = float(d.z_max[rising].max())
     rising &= d.z_max >= back_top - 0.5 * d.pitch
     broad = rising & (d.width >= 2)
-    side = _seat_back_side(loc, got.regions)
+    side = _back_side(loc, regions)
     # The back's front face points away from the side the back rises on (DIRECTIONS
     # pairs opposite directions as 2k, 2k + 1).
     toward = broad & (d.direction == (side ^ 1))
@@ -112,8 +125,8 @@ def backrest(loc: Locator) -> Located:
     return found(
         d,
         idx,
-        f"{how} rising from the seat at {seat_z:.2f} m to the back's top at {back_top:.2f} m "
-        "and facing the seat",
+        f"{how} rising from {surface} at {seat_z:.2f} m to {top} at {back_top:.2f} m "
+        f"and facing {surface}",
     )
 
 

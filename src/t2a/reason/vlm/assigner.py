@@ -34,20 +34,18 @@ made by `vlm` asks the same provider and model unless ``provider`` is given.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TypeVar
 
 from pydantic import ConfigDict, Field
 
 from t2a._text import clean_request
 from t2a.errors import AssignmentError, ProviderError, T2AError
-from t2a.models import Assignment, Exchange
-from t2a.plugins.backends import VLM, Assigner
-from t2a.providers.base import image_sha256, redact
-from t2a.providers.log import LogEntry, VLMLog
+from t2a.models import Assignment
+from t2a.plugins.backends import Assigner
+from t2a.providers.base import redact
+from t2a.providers.session import ModelSession, Problem, Unanswered, open_session
 from t2a.reason.context import AssignContext
 from t2a.reason.vlm import prompts
 from t2a.reason.vlm.parse import Reading, read_labels, read_parts
@@ -57,6 +55,7 @@ __all__ = ["VLMAssigner", "VLMAssignerOptions"]
 T = TypeVar("T")
 
 _TASK_NUMBER = {"parts": 1, "labels": 2, "feedback": 3}
+_NOT_OFFERED = "labels not offered"
 
 
 class VLMAssignerOptions(Assigner.Options):
@@ -77,145 +76,74 @@ class VLMAssignerOptions(Assigner.Options):
     corrections: int = Field(default=1, ge=0, le=3)
 
 
-@dataclass
-class _Problem:
-    text: str
-    invalid_labels: bool = False
+def _ask(
+    session: ModelSession,
+    prompt: prompts.TaskPrompt,
+    images: tuple[bytes, ...],
+    read: Callable[[str], Reading[T]],
+    check: Callable[[T], Problem | None],
+    offered: tuple[int, ...] = (),
+) -> T:
+    """Ask, read and check; on an unusable reply ask again in the same conversation."""
 
+    def answer(reply: str) -> tuple[T | None, Problem | None]:
+        reading = read(reply)
+        if reading.value is None:
+            return None, Problem(reading.problem or "it could not be read")
+        return reading.value, check(reading.value)
 
-@dataclass
-class _Session:
-    """One assigner run: the provider, its options, and what was exchanged."""
-
-    backend: VLM
-    provider: str
-    model: str | None
-    options: dict[str, Any]
-    corrections: int
-    log: VLMLog | None
-    exchanges: list[Exchange] = field(default_factory=list)
-    notes: list[str] = field(default_factory=list)
-
-    def call(
-        self,
-        task: str,
-        system: str,
-        user: str,
-        images: tuple[bytes, ...],
-        history: tuple[tuple[str, str], ...],
-    ) -> str:
-        hashes = image_sha256(images)
-        started = time.perf_counter()
-        try:
-            reply = self.backend.complete(system, user, images, history, **self.options)
-        except T2AError as exc:
-            self._log(task, system, user, history, hashes, None, str(exc), started)
-            raise
-        if not isinstance(reply, str):
-            raise ProviderError(
-                f"the {self.provider} provider returned {type(reply).__name__}, not reply text"
-            )
-        self._log(task, system, user, history, hashes, reply, None, started)
-        self.exchanges.append(
-            Exchange(task=task, system=system, user=user, image_sha256=hashes, reply=reply)
+    try:
+        return session.ask(
+            prompt.task,
+            prompt.system,
+            prompt.user,
+            images,
+            answer,
+            lambda problem: prompts.correction(prompt.task, problem.text, offered),
         )
-        return reply
+    except Unanswered as failed:
+        raise _unanswered(session, prompt.task, failed) from None
 
-    def _log(
-        self,
-        task: str,
-        system: str,
-        user: str,
-        history: tuple[tuple[str, str], ...],
-        hashes: tuple[str, ...],
-        reply: str | None,
-        error: str | None,
-        started: float,
-    ) -> None:
-        if self.log is None:
-            return
-        self.log.append(
-            LogEntry(
-                task=task,
-                provider=self.provider,
-                model=self.model,
-                system=system,
-                user=user,
-                history=history,
-                image_sha256=hashes,
-                reply=reply,
-                error=error,
-                seconds=max(0.0, time.perf_counter() - started),
-            )
-        )
 
-    def ask(
-        self,
-        prompt: prompts.TaskPrompt,
-        images: tuple[bytes, ...],
-        read: Callable[[str], Reading[T]],
-        check: Callable[[T], _Problem | None],
-        offered: tuple[int, ...] = (),
-    ) -> T:
-        """Ask, read and check; on an unusable reply ask again in the same conversation."""
-        history: tuple[tuple[str, str], ...] = ()
-        user = prompt.user
-        replies: list[str] = []
-        problem: _Problem | None = None
-        for turn in range(self.corrections + 1):
-            reply = self.call(prompt.task, prompt.system, user, images, history)
-            replies.append(reply)
-            reading = read(reply)
-            if reading.value is None:
-                problem = _Problem(reading.problem or "it could not be read")
-            else:
-                problem = check(reading.value)
-                if problem is None:
-                    if turn:
-                        self.notes.append(
-                            f"task {prompt.task}: answered after {turn} correction(s)"
-                        )
-                    return reading.value
-            history = (*history, ("user", user), ("assistant", reply))
-            user = prompts.correction(prompt.task, problem.text, offered)
-        assert problem is not None
-        # the replies (and the problem, which quotes them) are shown without keys
-        shown = " ".join(f"{i}) {redact(r)[:300]!r}" for i, r in enumerate(replies, start=1))
-        why = redact(problem.text)
-        number = _TASK_NUMBER.get(prompt.task, 0)
-        what = f"the {self.provider} model {self.model or '(default)'}"
-        advice = "Try again, another model (model=...), or method='heuristic'."
-        if problem.invalid_labels:
-            raise AssignmentError(
-                f"{what} answered task {number} ({prompt.task}) with labels that are not in "
-                f"the image, after {len(replies) - 1} corrective turn(s): {why}. "
-                f"Its replies: {shown}. {advice}"
-            )
-        raise ProviderError(
-            f"{what} gave no usable answer to task {number} ({prompt.task}) after "
-            f"{len(replies) - 1} corrective turn(s): {why}. Its replies: {shown}. {advice}"
+def _unanswered(session: ModelSession, task: str, failed: Unanswered) -> T2AError:
+    """The error for a task that got no usable reply; replies and problem shown without keys."""
+    replies = failed.replies
+    shown = " ".join(f"{i}) {redact(r)[:300]!r}" for i, r in enumerate(replies, start=1))
+    why = redact(failed.problem.text)
+    number = _TASK_NUMBER.get(task, 0)
+    what = f"the {session.provider} model {session.model or '(default)'}"
+    advice = "Try again, another model (model=...), or method='heuristic'."
+    if failed.problem.kind == _NOT_OFFERED:
+        return AssignmentError(
+            f"{what} answered task {number} ({task}) with labels that are not in "
+            f"the image, after {len(replies) - 1} corrective turn(s): {why}. "
+            f"Its replies: {shown}. {advice}"
         )
+    return ProviderError(
+        f"{what} gave no usable answer to task {number} ({task}) after "
+        f"{len(replies) - 1} corrective turn(s): {why}. Its replies: {shown}. {advice}"
+    )
 
 
 def _label_check(
     offered: tuple[int, ...], *, allow_empty: bool
-) -> Callable[[tuple[int, ...]], _Problem | None]:
+) -> Callable[[tuple[int, ...]], Problem | None]:
     allowed = set(offered)
 
-    def check(labels: tuple[int, ...]) -> _Problem | None:
+    def check(labels: tuple[int, ...]) -> Problem | None:
         if not labels and not allow_empty:
-            return _Problem("it names no label")
+            return Problem("it names no label")
         bad = [label for label in labels if label not in allowed]
         if bad:
             listed = ", ".join(map(str, bad))
-            return _Problem(f"label(s) {listed} are not in the image", invalid_labels=True)
+            return Problem(f"label(s) {listed} are not in the image", kind=_NOT_OFFERED)
         return None
 
     return check
 
 
-def _parts_check(parts: tuple[str, ...]) -> _Problem | None:
-    return None if parts else _Problem("it names no part")
+def _parts_check(parts: tuple[str, ...]) -> Problem | None:
+    return None if parts else Problem("it names no part")
 
 
 class VLMAssigner(Assigner):
@@ -230,9 +158,7 @@ class VLMAssigner(Assigner):
     class Options(VLMAssignerOptions):
         """`VLMAssignerOptions`."""
 
-    def _session(self, context: AssignContext) -> _Session:
-        from t2a.plugins import get_vlm
-
+    def _session(self, context: AssignContext) -> ModelSession:
         given = dict(context.options)
         previous = context.previous
         if context.is_feedback and previous is not None and previous.method == self.name:
@@ -246,18 +172,12 @@ class VLMAssigner(Assigner):
             ):
                 given["model"] = previous.model
         opts = self.parse_options(given)
-        backend = get_vlm(opts.provider)
-        provider_options = dict(opts.model_extra or {})
-        if opts.model is not None:
-            provider_options["model"] = opts.model
-        parsed = backend.parse_options(provider_options)  # bad options fail before any call
-        return _Session(
-            backend=backend,
-            provider=opts.provider,
-            model=backend.model_name(parsed),
-            options=provider_options,
+        return open_session(
+            opts.provider,
+            opts.model,
+            opts.model_extra or {},
             corrections=opts.corrections,
-            log=VLMLog(opts.log) if opts.log is not None else None,
+            log=opts.log,
         )
 
     def assign(self, context: AssignContext) -> Assignment:
@@ -278,13 +198,15 @@ class VLMAssigner(Assigner):
                 "no view image; pass the mesh, or images with a view"
             )
         labeled = _labeled_views(context)
-        parts = session.ask(
+        parts = _ask(
+            session,
             prompts.parts_prompt(context.prompt, context.component),
             (view,),
             read_parts,
             _parts_check,
         )
-        labels = session.ask(
+        labels = _ask(
+            session,
             prompts.labels_prompt(context.prompt, parts),
             labeled,
             read_labels,
@@ -310,7 +232,7 @@ class VLMAssigner(Assigner):
         )
 
     def _feedback(
-        self, context: AssignContext, session: _Session, offered: tuple[int, ...]
+        self, context: AssignContext, session: ModelSession, offered: tuple[int, ...]
     ) -> Assignment:
         previous = context.previous
         if previous is None:
@@ -320,7 +242,8 @@ class VLMAssigner(Assigner):
             )
         request = clean_request(context.request or "")
         labeled = _labeled_views(context)
-        labels = session.ask(
+        labels = _ask(
+            session,
             prompts.feedback_prompt(context.prompt, request, previous.labels, context.component),
             labeled,
             read_labels,
