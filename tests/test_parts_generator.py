@@ -78,9 +78,11 @@ def test_a_floating_part_is_corrected_in_the_second_turn(name: str) -> None:
 
 def test_a_program_that_stays_invalid_is_a_clear_generator_error(name: str) -> None:
     wire = WIRES[name]
-    with WireServer([Reply(body=wire.ok("I would make a nice chair!"))]) as server:
-        with pytest.raises(t2a.GeneratorError) as caught:
-            t2a.generate("a chair", generator="parts", **options(name, server))
+    with (
+        WireServer([Reply(body=wire.ok("I would make a nice chair!"))]) as server,
+        pytest.raises(t2a.GeneratorError) as caught,
+    ):
+        t2a.generate("a chair", generator="parts", **options(name, server))
     message = str(caught.value)
     assert "no JSON object" in message and "1 corrective turn" in message
     assert "file-parts" in message and len(server.requests) == 2
@@ -98,9 +100,11 @@ def test_an_absurd_size_is_refused_with_the_plausible_one() -> None:
                 shape[key] *= 20
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("OPENAI_API_KEY", KEYS["openai"])
-        with WireServer([Reply(body=wire.ok(json.dumps(giant)))]) as server:
-            with pytest.raises(t2a.GeneratorError, match=r"more than the 0\.75 m a mug"):
-                t2a.generate("a coffee mug", generator="parts", **options("openai", server))
+        with (
+            WireServer([Reply(body=wire.ok(json.dumps(giant)))]) as server,
+            pytest.raises(t2a.GeneratorError, match=r"more than the 0\.75 m a mug"),
+        ):
+            t2a.generate("a coffee mug", generator="parts", **options("openai", server))
     correction = wire.sent(server.requests[1]).turns[2][1]
     assert "2.56 m across" in correction  # its largest extent, handle included
 
@@ -112,9 +116,11 @@ def test_a_schema_break_names_the_field() -> None:
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("ANTHROPIC_API_KEY", KEYS["anthropic"])
         script = [Reply(body=wire.ok(json.dumps(bad))), Reply(body=wire.ok(json.dumps(bad)))]
-        with WireServer(script) as server:
-            with pytest.raises(t2a.GeneratorError, match=r"parts\.0\.shape"):
-                t2a.generate("a dog house", generator="parts", **options("anthropic", server))
+        with (
+            WireServer(script) as server,
+            pytest.raises(t2a.GeneratorError, match=r"parts\.0\.shape"),
+        ):
+            t2a.generate("a dog house", generator="parts", **options("anthropic", server))
 
 
 def test_the_log_replays_offline_bit_for_bit(name: str, tmp_path: Path) -> None:
@@ -163,10 +169,9 @@ def test_a_run_keeps_parts_json_and_builds_it_again_from_the_cli(tmp_path: Path)
     assert [e["task"] for e in log] == ["program"] and log[0]["provider"] == "openai"
     assert "tmp" not in json.dumps(json.loads((folder / "design.json").read_text())["options"])
     again = tmp_path / "again"
-    code = main(
-        ["run", "a dog house", "--parts", str(folder / "parts.json"), "--cubes", "6"]
-        + ["--no-check", "--loads", "none", "--out", str(again), "--json"]
-    )
+    parts = str(folder / "parts.json")
+    fast = ["--cubes", "6", "--no-check", "--loads", "none"]
+    code = main(["run", "a dog house", "--parts", parts, *fast, "--out", str(again), "--json"])
     assert code == 0
     assert json.loads((again / "parts.json").read_text()) == saved
     rebuilt = t2a.Design.load(again)
@@ -182,11 +187,11 @@ def test_t2a_run_gives_vlm_and_model_to_the_parts_generator(tmp_path: Path, caps
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("ANTHROPIC_API_KEY", KEYS["anthropic"])
         with WireServer([Reply(body=wire.ok(fenced(EXAMPLES["mug"])))]) as server:
-            code = main(
-                ["run", "a mug", "--generator", "parts", "--vlm", "anthropic"]
-                + ["--model", "claude-test", "--generator-option", f"base_url={server.url}"]
-                + ["--cubes", "4", "--no-check", "--loads", "none", "--out", str(tmp_path / "r")]
-            )
+            model = ["--vlm", "anthropic", "--model", "claude-test"]
+            url = ["--generator-option", f"base_url={server.url}"]
+            fast = ["--cubes", "4", "--no-check", "--loads", "none"]
+            out = ["--out", str(tmp_path / "r")]
+            code = main(["run", "a mug", "--generator", "parts", *model, *url, *fast, *out])
     assert code == 0, capsys.readouterr().err
     (sent,) = [wire.sent(r) for r in server.requests]
     assert sent.model == "claude-test" and sent.key == KEYS["anthropic"]
