@@ -135,7 +135,9 @@ class ModelSession:
 
         Args:
             task: the task name recorded with each exchange.
-            system, user, images: the first turn.
+            system: the system text of every turn.
+            user: the first user turn.
+            images: PNG images of the first user turn.
             answer: reads a reply into ``(value, None)``, or ``(None, problem)``.
             correction: the corrective user turn for a problem.
 
