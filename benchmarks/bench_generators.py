@@ -185,9 +185,10 @@ def run_case(entry: Entry, seed: int) -> Case:
     """Build one request with one seed and check what comes out."""
     t0 = time.perf_counter()
     try:
-        request = read_request(entry.request)
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore", T2AWarning)  # ignored parts are no failure here
+            # respelt names and ignored parts are no failure here
+            warnings.simplefilter("ignore", T2AWarning)
+            request = read_request(entry.request)
             mesh = build_mesh(request, seed=seed)
     except PromptError as error:
         refusal = () if entry.family is None else (f"refused: {_first_sentence(str(error))}",)

@@ -207,12 +207,14 @@ def _given_dimensions(stated: Mapping[str, float]) -> frozenset[str]:
 
 
 def _stated_failures(extents: Extents, stated: Mapping[str, float]) -> list[str]:
-    """Stated sizes not built: height is z, width x, depth y (or z for a bowl or bin),
-    length and diameter the longer plan extent, a bare size any extent."""
+    """Stated sizes not built: height is z, width a plan extent (the shorter one next to a
+    stated length: "1.8 m long and 90 cm wide"; across a bridge or a car it is y), depth
+    y (or z for a bowl or bin), length and diameter the longer plan extent, a bare size
+    any extent."""
     w, d, h = extents
     candidates = {
         "height": (h,),
-        "width": (w,),
+        "width": (min(w, d),) if "length" in stated else (w, d),
         "depth": (d, h),
         "length": (max(w, d),),
         "diameter": (max(w, d),),

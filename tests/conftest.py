@@ -13,10 +13,12 @@ import t2a.plugins
 REPO = Path(__file__).resolve().parents[1]
 
 # CI draws the same examples every run, so that a landing never depends on luck; a
-# developer's run explores new ones (and keeps failures in .hypothesis/).
-settings.register_profile("ci", derandomize=True, print_blob=True)
-if os.environ.get("CI"):
-    settings.load_profile("ci")
+# developer's run explores new ones (and keeps failures in .hypothesis/). Neither has a
+# deadline: these machines are shared, and a first example that pays for imports or a
+# cache is no failure (speed lives in benchmarks/, not in tests).
+settings.register_profile("ci", derandomize=True, print_blob=True, deadline=None)
+settings.register_profile("dev", deadline=None)
+settings.load_profile("ci" if os.environ.get("CI") else "dev")
 SHARED_MESHES = REPO.parent / "shared" / "meshes"
 
 

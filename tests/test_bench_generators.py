@@ -168,7 +168,7 @@ def test_a_stated_size_not_built_is_caught(sanity):
     desk = mesh_of(((0.9, 0.6, 0.75), (0, 0, 0.375), "top"))
     assert failures(sanity, desk, "desk", {"width": 0.9, "height": 0.75}) == []
     assert failures(sanity, desk, "desk", {"width": 1.2}) == [
-        "size: asked width 1.2 m, built 0.9 m"
+        "size: asked width 1.2 m, built 0.9 / 0.6 m"
     ]
 
 

@@ -185,7 +185,7 @@ def test_a_letter_with_no_glyph_named_is_an_a_and_sizes_are_honoured():
 
 @pytest.mark.parametrize(
     ("prompt", "closest"),
-    [("a staircse", "stairs"), ("a towr please", "tower"), ("a pyramyd", "pyramid")],
+    [("a stairkase", "stairs"), ("a towwr please", "tower"), ("a pyramyd", "pyramid")],
 )
 def test_unknown_objects_name_the_closest_families_and_part_programs(prompt, closest):
     with pytest.raises(t2a.PromptError) as info:

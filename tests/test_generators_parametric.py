@@ -169,7 +169,9 @@ def test_any_category_seed_and_words_give_a_sound_mesh(category, seed, words):
     assert np.isfinite(mesh.vertices).all()
     assert mesh.bounds[0, 2] == pytest.approx(0.0, abs=1e-9)
     largest = max(hi for _, hi in LIMITS[category])  # the category's size limits
-    assert mesh.extents.min() > 0.05 and mesh.extents.max() <= largest + 1e-6
+    smallest = min(lo for lo, _ in LIMITS[category])  # a tray is a few cm tall
+    assert mesh.extents.min() >= min(0.05, smallest) - 1e-6
+    assert mesh.extents.max() <= largest + 1e-6
     assert mesh.face_part is not None and (mesh.face_part >= 0).all()
     assert build_mesh(prompt, seed=seed, sections=12) == mesh
 

@@ -96,6 +96,9 @@ def test_a_thousand_centimetre_table_is_read_as_ten_metres_then_refused():
 # -- stated sizes win or are refused ------------------------------------------------------
 
 _WORD = {"width": "wide", "depth": "deep", "height": "tall"}
+#: Long things whose width is across them (x is their length): "long" is x, "wide" y.
+_ACROSS_WORD = {"width": "long", "depth": "wide", "height": "tall"}
+_ACROSS = ("bridge", "vehicle", "boat")
 _DEPTH_MEANS_HEIGHT = ("bowl", "trash can")
 _EXTRAS = ["", " with a lid", " with armrests", " without a backrest", " with stretchers"]
 
@@ -115,7 +118,8 @@ def test_a_size_inside_the_limits_is_built_exactly(category, axis, frac, extra, 
         name, axis = "height", 2
     lo, hi = LIMITS[category][axis]
     cm = round((lo + frac * (hi - lo)) * 100, 1)
-    prompt = f"a {shape}{category} {cm:g} cm {_WORD[name]}{extra}"
+    word = (_ACROSS_WORD if category in _ACROSS else _WORD)[name]
+    prompt = f"a {shape}{category} {cm:g} cm {word}{extra}"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", t2a.T2AWarning)
         try:

@@ -17,15 +17,15 @@ objects it knows.
 
 from __future__ import annotations
 
-import difflib
 import re
+import warnings
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict
 
 from t2a._lazy import deprecated_names
 from t2a._text import NUMBER_WORDS, TENS, clean_prompt, tokens
-from t2a.errors import PromptError
+from t2a.errors import PromptError, T2AWarning
 from t2a.generators.names import CATEGORIES, CATEGORY_WORDS, HINTS
 from t2a.generators.sizes import (
     DIMENSIONS,
@@ -35,6 +35,7 @@ from t2a.generators.sizes import (
     spell_sizes,
     times_to_by,
 )
+from t2a.generators.spelling import respell, unknown_object
 
 __all__ = ["CATEGORIES", "ObjectRequest", "read_request"]
 
@@ -277,50 +278,6 @@ class ObjectRequest(BaseModel):
         return self.features.get(name, default)
 
 
-#: Families suggested when no word of an unknown request resembles a known name:
-#: simple solids that every cube grid shows well.
-_FALLBACK_SUGGESTIONS = ("box", "tower", "house")
-
-
-def closest_categories(words: list[str], n: int = 3) -> list[str]:
-    """The categories whose names are spelt most like the request's words (at most ``n``).
-
-    Args:
-        words: the request's tokens (`_tokens`).
-        n: how many categories to return.
-
-    Returns:
-        Categories of `CATEGORIES`, closest first; `_FALLBACK_SUGGESTIONS` when
-        no word is close to any name ("a giraffe").
-    """
-    names = sorted(CATEGORY_WORDS)
-    scored: list[tuple[float, str]] = []
-    for w in words:
-        if len(w) < 3 or not w.isalpha():
-            continue
-        for name in difflib.get_close_matches(w, names, n=5, cutoff=0.6):
-            ratio = difflib.SequenceMatcher(None, w, name).ratio()
-            scored.append((ratio, CATEGORY_WORDS[name][0]))
-    ranked = [c for _, c in sorted(scored, key=lambda rc: -rc[0])]
-    found = list(dict.fromkeys(ranked))[:n]
-    return found or list(_FALLBACK_SUGGESTIONS[:n])
-
-
-def _unknown_object(text: str, words: list[str]) -> PromptError:
-    known = "; ".join(CATEGORIES.values())
-    closest = ", ".join(closest_categories(words))
-    return PromptError(
-        f"the parametric generator cannot tell what object {text!r} asks for; the "
-        f"closest objects it builds are: {closest}. It builds: {known}. Name one of "
-        f"them (e.g. 'a round coffee table', 'a staircase with 5 steps'). To build "
-        f"anything else, let a language model write it as a part program with "
-        f"`--generator parts --vlm gemini|openai|anthropic` (needs its API key), write the "
-        f"part program yourself and build it with `--parts FILE` (docs/generators.md), "
-        f"bring your own mesh with `--mesh FILE`, or use a text-to-3D generator ('meshy' "
-        f"or 'http')."
-    )
-
-
 def _read_glyph(words: list[str], end: int) -> str | None:
     """The letter or digit named right after a letter's name ("letter a", "digit 7")."""
     if end < len(words) and re.fullmatch(r"[a-z0-9]", words[end]):
@@ -349,8 +306,14 @@ def read_request(text: str) -> ObjectRequest:
     sizes = read_sizes(words, used, text)
     counts, counted = _read_counts(words, used, text)
     found = _find_category(words, counted)
+    respelt, changes = respell(words, _VOCAB)
+    again = _find_category(respelt, counted) if changes else None
+    if again is not None and (found is None or set(found[2].split()) < set(again[2].split())):
+        words, found = respelt, again  # "a chiar", "a round coffe table"
+        said = ", ".join(f"{wrong!r} as {right!r}" for wrong, right in changes.items())
+        warnings.warn(f"{text!r}: read {said}", T2AWarning, stacklevel=2)
     if found is None:
-        raise _unknown_object(text, words)
+        raise unknown_object(text, words)
     start, end, phrase = found
     category, preset = CATEGORY_WORDS.get(phrase) or HINTS[phrase]
     used.update(range(start, end))

@@ -60,7 +60,7 @@ def bed(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> Di
     crib = request.variant == "crib"
     length = (1.2, 1.3) if crib else (1.95, 2.1)
     height = (1.5, 1.7) if bunk else (0.9, 1.0) if crib else (0.85, 1.05)
-    dims = resolve(request, rng, _width_range(request), length, height)
+    dims = resolve(request, rng, _width_range(request), length, height, long_along="depth")
     w, d, h = dims.width, dims.depth, dims.height
     leg = uniform(rng, 0.05, 0.08)
     board_t = uniform(rng, 0.04, 0.06)

@@ -44,7 +44,7 @@ def fence(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> 
     posts = _fence_posts(request)
     spacing = uniform(rng, 0.8, 1.0)
     length = (spacing * (posts - 1),) * 2 if posts else (1.8, 2.2)
-    dims = resolve(request, rng, length, (0.08, 0.1), (0.9, 1.1), lengthwise=True)
+    dims = resolve(request, rng, length, (0.08, 0.1), (0.9, 1.1))
     w, d, h = dims.width, dims.depth, dims.height
     if posts is None:
         posts = max(2, round(w / POST_SPACING) + 1)

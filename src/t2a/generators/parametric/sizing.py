@@ -128,7 +128,7 @@ def resolve(
     round_: bool = False,
     primary: str = "height",
     depth_is_height: bool = False,
-    lengthwise: bool = False,
+    long_along: str = "width",
     across: bool = False,
 ) -> Dims:
     """Draw the overall size of an object and apply the prompt's words and sizes.
@@ -143,11 +143,13 @@ def resolve(
         primary: the dimension a bare size ("a 30 inch stool") gives; the
             other dimensions scale with it.
         depth_is_height: "deep" and a stated depth mean height (bowls, bins).
-        lengthwise: the object is long along x (a fence, a tray): next to a stated
-            length, a stated width is its depth ("45 cm long and 30 cm wide").
-        across: more than lengthwise, its width is always across its length (a
-            bridge, a car, a boat): "wide", "narrow" and a stated width give its
-            depth (y); "long" and a stated length its extent along x.
+        long_along: the dimension a stated length gives: ``"width"`` (x, the
+            default: a table, a fence, a tray; next to a stated length, a stated
+            width is the depth, "1.8 m long and 90 cm wide") or ``"depth"`` (y:
+            a bed, whose length runs from head to foot).
+        across: the object's width is always across its length (a bridge, a car,
+            a boat): "wide", "narrow" and a stated width give its depth (y) even
+            without a stated length; "long" and a stated length its extent along x.
 
     Returns:
         The `Dims`.
@@ -184,10 +186,10 @@ def resolve(
     if "diameter" in sizes:
         dims["width"] = dims["depth"] = sizes.pop("diameter")
         stated |= {"width", "depth"}
-    if lengthwise and {"length", "width"} <= sizes.keys() and "depth" not in sizes:
-        sizes["depth"] = sizes.pop("width")
     if "length" in sizes:
-        sizes.setdefault("width", sizes.pop("length"))
+        if long_along == "width" and "width" in sizes and "depth" not in sizes:
+            sizes["depth"] = sizes.pop("width")
+        sizes.setdefault(long_along, sizes.pop("length"))
     for name in ("width", "depth", "height"):
         if name in sizes:
             dims[name] = sizes[name]

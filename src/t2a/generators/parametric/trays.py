@@ -32,7 +32,6 @@ def tray(request: ObjectRequest, rng: np.random.Generator, b: PartsBuilder) -> D
         (0.035, 0.05),
         round_=round_,
         primary="width",
-        lengthwise=True,
     )
     w, d, h = dims.width, dims.depth, dims.height
     handles = request.feature("handles", False)
