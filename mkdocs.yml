@@ -18,6 +18,7 @@ nav:
   - Assigners and feedback: assigners.md
   - Assembly plan: assembly.md
   - Pipeline and command line: pipeline.md
+  - The 3D viewer: viewer.md
   - Evaluation: evaluation.md
   - Robot and executors: robot.md
   - Performance: performance.md

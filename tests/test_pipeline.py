@@ -122,7 +122,9 @@ def test_load_rejects_what_is_not_a_run(tmp_path):
 def test_report_is_self_contained(chair, tmp_path):
     folder = chair.save(tmp_path / "chair")
     html = (folder / "report.html").read_text()
-    assert "http://" not in html and "https://" not in html
+    # three.js names the XHTML namespace (createElementNS); a name, never fetched
+    html_refs = html.replace("http://www.w3.org/1999/xhtml", "")
+    assert "http://" not in html_refs and "https://" not in html_refs
     assert html.count("data:image/png;base64,") >= 4
     for words in (
         "Assignment",

@@ -120,6 +120,8 @@ _SUBPACKAGES = (
     "reason",
     "render",
     "robot",
+    "serve",
+    "view",
 )
 
 

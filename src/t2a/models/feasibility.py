@@ -14,6 +14,13 @@ segments are straight TCP moves (``movel``) with the joint path solved along
 them, within `MotionLimits`. `FeasibilityReport.timeline` samples all of it in
 time (`t2a.robot.report.timeline`, which loads Ruckig).
 
+An edit or a disassembly (`t2a.check_edit`) is reported the same way, one
+`ComponentCheck` per edit step (``index`` is the step): a ``"remove"`` step's
+six steps take the part off the structure onto its stack (``above_pick``
+``h_safe`` back along the part's approach, ``pick`` in along it, ``lift``
+pulling it off, ``pre_place`` above its stack, ``place`` down onto it,
+``retreat`` up).
+
 Pure data, numpy only: reading a report loads no robot solver.
 """
 
@@ -129,9 +136,19 @@ class MotionStepCheck(T2AModel):
 
 
 class ComponentCheck(T2AModel):
-    """All steps of one component, and its part of the motion."""
+    """All steps of one component, and its part of the motion.
+
+    In the report of an edit, one edit step: ``index`` is the step's position
+    in `t2a.EditPlan.steps`, ``action`` whether it takes a part off the
+    structure or puts one on.
+    """
 
     index: int
+    action: Literal["place", "remove"] = Field(
+        default="place",
+        description="place: from its source onto the structure; remove: off the structure "
+        "onto its stack (edits and disassemblies)",
+    )
     kind: Literal["structural", "panel"]
     label: int | None = None
     pose: _Vec6 = Field(description="target pose in the build frame")
@@ -154,6 +171,10 @@ class ComponentCheck(T2AModel):
     refill: bool = Field(
         default=False,
         description="the S1 stack ran empty: the operator refills it before this pick",
+    )
+    empty: bool = Field(
+        default=False,
+        description="the stack this part returns to is full: the operator empties it first",
     )
     table_angle: float = Field(
         default=0.0,
@@ -208,6 +229,10 @@ class FeasibilityReport(T2AModel):
     """
 
     robot: str
+    kind: Literal["build", "edit", "disassembly"] = Field(
+        default="build",
+        description="what was checked: a plan's build, or an EditPlan's steps",
+    )
     ok: bool
     home: _Vec6
     tcp: _Vec6 = Field(description="the TCP in the tool0 frame")
@@ -232,6 +257,11 @@ class FeasibilityReport(T2AModel):
         description="causes the screens found before the motion check, each shared by "
         "several failing components; () in reports older than them",
     )
+    notes: tuple[str, ...] = Field(
+        default=(),
+        description="what the operator must do during the run (empty a full stack, refill "
+        "an empty one), each naming its step",
+    )
 
     def failures(self) -> list[tuple[int, MotionStepCheck]]:
         """``(component index, failing step)`` for every failing component."""
@@ -249,26 +279,31 @@ class FeasibilityReport(T2AModel):
         (pose and reason); a larger one is one line for all of them.
         """
         fails = self.failures()
+        what = "components" if self.kind == "build" else "steps"
         if not fails and not self.final_reason:
             turns = sum(s.kind == "turn" for s in self.segments())
             refills = sum(c.refill for c in self.components)
             extra = (f"; the table turns {turns} time(s)" if turns else "") + (
-                f"; the S1 stack is refilled {refills} time(s)" if refills else ""
+                f"; the S1 stack is refilled {refills} time(s)"
+                if refills and self.kind == "build"
+                else ""
             )
+            stops = f"; the operator: {'; '.join(self.notes)}" if self.notes else ""
             return (
-                f"all {len(self.components)} components pass; build time "
-                f"{self.total_time:.1f} s{extra}"
+                f"all {len(self.components)} {what} pass; {self.kind} time "
+                f"{self.total_time:.1f} s{extra}{stops}"
             )
-        lines = [f"{len(fails)} of {len(self.components)} components fail:"]
+        lines = [f"{len(fails)} of {len(self.components)} {what} fail:"]
         groups = [f for f in self.findings if len(f.components) > _NAMED]
         grouped = {i for f in groups for i in f.components}
         lines += [f"  {f.message}" for f in groups]
         for i, s in fails:
             if i in grouped:
                 continue
-            c = self.components[i]
+            c = next(c for c in self.components if c.index == i)
             where = ", ".join(f"{v:.3f}" for v in c.pose[:3])
-            lines.append(f"  component {i} ({c.kind} at {where}): {s.step}: {s.reason}")
+            who = "component" if self.kind == "build" else f"step ({c.action})"
+            lines.append(f"  {who} {i} ({c.kind} at {where}): {s.step}: {s.reason}")
         if self.final_reason:
             lines.append(f"  {self.final_reason}")
         return "\n".join(lines)

@@ -502,8 +502,22 @@ class Design:
                 parts.append(f"{key}={s[key]!r}")
         return f"Design({', '.join(parts)})"
 
+    def show(self, *, browser: bool = True) -> Path:
+        """Open the interactive 3D view of this planned design in a web browser.
+
+        Writes a self-contained page (`t2a.view.viewer_page`) to the temporary
+        folder and opens it; returns the page's path (``browser=False``: only write it).
+
+        Raises:
+            PlanError: the design has not been planned yet.
+        """
+        from t2a.view import open_viewer
+
+        return open_viewer(self, browser=browser)
+
     def _repr_html_(self) -> str:
         from t2a.pipeline.html_report import data_uri
+        from t2a.view import viewer_html
 
         s = self.summary()
         rows = "".join(
@@ -518,7 +532,9 @@ class Design:
                 f"<img src='{data_uri(png)}' style='width:32%;margin:0.5%' alt='view'>"
                 for png in (self.images.view, *self.images.labels)
             )
-        return f"<div><div>{pics}</div><table>{rows}</table></div>"
+        planned = self.plan is not None and bool(self.plan.components)
+        view = viewer_html(self, height=480) if planned else ""
+        return f"<div>{view}<div>{pics}</div><table>{rows}</table></div>"
 
 
 def _checked_options(options: dict[str, Any]) -> DesignOptions:

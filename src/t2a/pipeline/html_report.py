@@ -73,6 +73,15 @@ def _pictures(state: RunState) -> str:
     )
 
 
+def _viewer(state: RunState) -> str:
+    """The interactive 3D view (`t2a.view`), above the pictures the VLM saw."""
+    from t2a.view import viewer_html
+
+    if not state.plan.components:
+        return ""
+    return "<h2>3D view</h2>" + viewer_html(state)
+
+
 def _assignment_section(state: RunState) -> str:
     a = state.assignment
     by = a.method + (f" ({a.provider}, {a.model})" if a.provider else "")
@@ -260,6 +269,7 @@ def render_report(state: RunState) -> str:
         f"<p class='muted'>t2a run: {summary.get('cubes', 0)} cubes, "
         f"{summary.get('panels', 0)} panels, {summary.get('labels', 0)} labeled faces.</p>",
         _scale_line(summary.get("scale")),
+        _viewer(state),
         _pictures(state),
         "<h2>Assignment</h2>",
         _assignment_section(state),
