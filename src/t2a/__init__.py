@@ -97,6 +97,7 @@ _LAZY: dict[str, str] = {
     "export_plan": "t2a.assembly.export",
     "load_plan": "t2a.assembly.export",
     "check_plan": "t2a.robot.check",
+    "check_edit": "t2a.robot.edit_check",
     "FeasibilityReport": "t2a.models.feasibility",
     "ExecutionReport": "t2a.models.execution",
     "urscript_program": "t2a.executors.urscript",

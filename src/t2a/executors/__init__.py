@@ -19,6 +19,7 @@ if TYPE_CHECKING:
         sanitize_comment,
         urscript_program,
     )
+    from t2a.executors.urscript_edit import edit_program
     from t2a.executors.validate import (
         URSCRIPT_FUNCTIONS,
         check_motion,
@@ -34,6 +35,7 @@ __all__ = [
     "TurntableCalls",
     "check_motion",
     "check_urscript",
+    "edit_program",
     "sanitize_comment",
     "urscript_program",
     "validate_urscript",
@@ -49,6 +51,7 @@ __getattr__, __dir__ = lazy_exports(
         "TurntableCalls": "t2a.executors.urscript",
         "check_motion": "t2a.executors.validate",
         "check_urscript": "t2a.executors.validate",
+        "edit_program": "t2a.executors.urscript_edit",
         "sanitize_comment": "t2a.executors.urscript",
         "urscript_program": "t2a.executors.urscript",
         "validate_urscript": "t2a.executors.validate",

@@ -1,6 +1,8 @@
 """The built-in executors: ``urscript``, ``ursocket``, ``pybullet`` and ``rtde``.
 
-Each takes ``(plan, cell, feasibility, **options)``. Registering them loads
+Each takes ``(plan, cell, feasibility, **options)``; the ``urscript`` and
+``ursocket`` executors also take a `t2a.EditPlan` as the plan (checked by
+`t2a.check_edit`) and write its edit or disassembly program. Registering them loads
 no solver: the check, the controller links and PyBullet are imported inside
 the ``execute`` that needs them. With no feasibility report
 the plan is checked first (`t2a.check_plan`), so what runs is always what was
@@ -20,7 +22,7 @@ from t2a.errors import ExecutionError
 from t2a.executors.pybullet_sim import SimOptions
 from t2a.executors.urscript import GripperCalls, TurntableCalls, urscript_program
 from t2a.executors.validate import check_urscript
-from t2a.models import AssemblyPlan, Cell
+from t2a.models import AssemblyPlan, Cell, EditPlan
 from t2a.models.execution import ExecutionReport
 from t2a.models.feasibility import FeasibilityReport
 from t2a.plugins.backends import Executor
@@ -35,12 +37,21 @@ __all__ = [
 ]
 
 
-def _checked(plan: AssemblyPlan, cell: Cell | None, feasibility: Any) -> tuple[Cell, Any]:
-    cell = cell or plan.cell
-    if feasibility is None:
-        from t2a.robot.check import check_plan
+def _checked(
+    plan: AssemblyPlan | EditPlan, cell: Cell | None, feasibility: Any
+) -> tuple[Cell, Any]:
+    if isinstance(plan, EditPlan):
+        cell = cell or plan.built.cell
+        if feasibility is None:
+            from t2a.robot.edit_check import check_edit
 
-        feasibility = check_plan(plan, cell)
+            feasibility = check_edit(plan, cell)
+    else:
+        cell = cell or plan.cell
+        if feasibility is None:
+            from t2a.robot.check import check_plan
+
+            feasibility = check_plan(plan, cell)
     if not isinstance(feasibility, FeasibilityReport):
         raise ExecutionError(
             f"expected a t2a.FeasibilityReport from t2a.check_plan, got {type(feasibility)!r}"
@@ -48,20 +59,37 @@ def _checked(plan: AssemblyPlan, cell: Cell | None, feasibility: Any) -> tuple[C
     return cell, feasibility
 
 
+def _build_only(plan: Any, executor: str) -> None:
+    """Refuse an edit for an executor that runs builds only.
+
+    Raises:
+        ExecutionError: ``plan`` is a `t2a.EditPlan`.
+    """
+    if isinstance(plan, EditPlan):
+        raise ExecutionError(
+            f"the {executor} executor runs builds only, not an {plan.kind}; write its program "
+            "with the urscript executor (t2a.executors.edit_program) and run that"
+        )
+
+
 def _validated_program(
-    plan: AssemblyPlan, cell: Cell, feasibility: FeasibilityReport, opts: Any
+    plan: AssemblyPlan | EditPlan, cell: Cell, feasibility: FeasibilityReport, opts: Any
 ) -> str:
-    """The URScript of the checked motion, refused if the validator finds a fault."""
-    text = urscript_program(
-        plan,
-        feasibility,
-        cell,
-        name=opts.name,
+    """The URScript of the checked motion (a build's or an edit's), refused if the
+    validator finds a fault."""
+    args = dict(
         gripper=opts.gripper,
         turntable=opts.turntable,
         comments=opts.comments,
         force=opts.force,
     )
+    if isinstance(plan, EditPlan):
+        from t2a.executors.urscript_edit import edit_program
+
+        name = None if opts.name == _ScriptOptions().name else opts.name
+        text = edit_program(plan, feasibility, cell, name=name, **args)
+    else:
+        text = urscript_program(plan, feasibility, cell, name=opts.name, **args)
     check_urscript(text, functions=opts.gripper.functions + opts.turntable.functions)
     return text
 
@@ -148,6 +176,7 @@ class PyBulletExecutor(Executor):
         """Simulate the build and return the measurements."""
         from t2a.executors.pybullet_sim import simulate
 
+        _build_only(plan, self.name)
         opts = self.parse_options(options)
         cell, feasibility = _checked(plan, cell, feasibility)
         return simulate(plan, feasibility, cell, **opts.model_dump())
@@ -174,6 +203,7 @@ class RTDEExecutor(Executor):
         """Run every checked segment on the controller."""
         from t2a.executors.rtde import rtde_host, run_rtde
 
+        _build_only(plan, self.name)
         opts = self.parse_options(options)
         cell, feasibility = _checked(plan, cell, feasibility)
         host = rtde_host(opts.host)

@@ -15,6 +15,8 @@ general purpose registers (`TurntableCalls`, replaceable too): it turns the
 table to 0 before any motion and to each checked angle at the report's
 ``"turn"`` segments. The table is assumed at 0 when the program starts.
 
+The same writer writes edits and disassemblies (`t2a.executors.urscript_edit`).
+
 Text from a person or a model (the prompt, part names, notes) only ever
 appears in comments, after `sanitize_comment`. Before anything is written the
 report is checked against the plan, the cell and the joint limits
@@ -43,6 +45,7 @@ __all__ = [
     "GripperCalls",
     "TurntableCalls",
     "check_table_angles",
+    "operator_wait",
     "refill_wait",
     "sanitize_comment",
     "turn_call",
@@ -159,8 +162,26 @@ def refill_wait(digital_input: int) -> list[str]:
     ``digital_input`` on and off (a push button); the program goes on once it
     has seen both, so one press is one refill.
     """
+    return operator_wait(digital_input, "S1 is empty: refill the panel stack")
+
+
+#: What the operator does at a stop, per (stop, stack): the comment's words.
+_STOPS = {
+    ("refill", 1): "S1 is empty: refill the panel stack",
+    ("refill", 0): "S0 is empty: refill the cube feeder",
+    ("empty", 1): "S1 is full: take the panels off the stack",
+    ("empty", 0): "S0 is full: take the cubes out of the feeder",
+}
+
+
+def operator_wait(digital_input: int, task: str) -> list[str]:
+    """Lines that wait until the operator has done ``task`` and pressed the button.
+
+    The button switches standard digital input ``digital_input`` on and off;
+    the program goes on once it has seen both, so one press is one stop.
+    """
     return [
-        f"# S1 is empty: refill the panel stack, then press the button on DI {digital_input}",
+        f"# {sanitize_comment(task)}, then press the button on DI {digital_input}",
         f"while not get_standard_digital_in({digital_input}):",
         "  sync()",
         "end",
@@ -284,26 +305,27 @@ def urscript_program(
             cell does not have or was checked at other table angles.
     """
     cell = cell or plan.cell
-    gripper = gripper or GripperCalls()
-    table_calls = turntable or TurntableCalls()
     if not _NAME.match(name):
         raise ExecutionError(f"program name {name!r} is not a URScript identifier")
+    _refuse_infeasible(report, force)
+    check_motion(plan, report, cell)
+    title = f"{len(plan.components)} components"
+    writer = _Writer.of(plan.library, report, cell, gripper, turntable, acceleration)
+    return writer.program(name, title, report, cell, plan.components, comments)
+
+
+def _refuse_infeasible(report: FeasibilityReport, force: bool) -> None:
+    """Refuse an infeasible report unless ``force`` (its failing parts are then skipped).
+
+    Raises:
+        ExecutionError: naming what fails.
+    """
     if not report.ok and not force:
         raise ExecutionError(
             "refusing to write a program for an infeasible plan:\n"
             + report.summary()
             + "\nFix the plan or cell, or pass force=True to skip the failing components."
         )
-    check_motion(plan, report, cell)
-    use_table = uses_turntable(report, cell)
-    check_table_angles(report)
-    writer = _Writer.of(plan, report, cell, gripper, table_calls, acceleration)
-    body = writer.header(plan, report, cell, comments, use_table)
-    for check, comp in zip(report.components, plan.components):
-        body += writer.component(check, comp, cell)
-    for seg in report.final:
-        body += writer.segment(seg)
-    return "\n".join([f"def {name}():", *("  " + b for b in body), "end"]) + "\n"
 
 
 @dataclass(frozen=True)
@@ -331,11 +353,11 @@ class _Writer:
     @classmethod
     def of(
         cls,
-        plan: AssemblyPlan,
+        library: ComponentLibrary,
         report: FeasibilityReport,
         cell: Cell,
-        gripper: GripperCalls,
-        table: TurntableCalls,
+        gripper: GripperCalls | None,
+        table: TurntableCalls | None,
         acceleration: float | None,
     ) -> _Writer:
         """The writer for ``report``'s motion in ``cell`` (`urscript_program`'s arguments)."""
@@ -347,9 +369,9 @@ class _Writer:
         }
         lim = report.limits
         return cls(
-            gripper=gripper,
-            table=table,
-            library=plan.library,
+            gripper=gripper or GripperCalls(),
+            table=table or TurntableCalls(),
+            library=library,
             fill=fill,
             release=dict(
                 fill, pos=_robotiq_pos(g.release_width, g.stroke), width=_num(g.release_width)
@@ -368,9 +390,33 @@ class _Writer:
         cog = (self.gripper_mass * self.gripper_cog + part_mass * part_cog) / m
         return f"set_target_payload({_num(m)}, {_list(cog)})"
 
+    def program(
+        self,
+        name: str,
+        title: str,
+        report: FeasibilityReport,
+        cell: Cell,
+        components: Sequence[Component],
+        comments: Sequence[str],
+    ) -> str:
+        """The whole program: ``report``'s components (or steps), each with its component.
+
+        Raises:
+            ExecutionError: the report turns a table the cell does not have, or
+                was checked at other table angles.
+        """
+        use_table = uses_turntable(report, cell)
+        check_table_angles(report)
+        body = self.header(title, report, cell, comments, use_table)
+        for check, comp in zip(report.components, components):
+            body += self.component(check, comp, cell)
+        for seg in report.final:
+            body += self.segment(seg)
+        return "\n".join([f"def {name}():", *("  " + b for b in body), "end"]) + "\n"
+
     def header(
         self,
-        plan: AssemblyPlan,
+        title: str,
         report: FeasibilityReport,
         cell: Cell,
         comments: Sequence[str],
@@ -382,10 +428,13 @@ class _Writer:
         if use_table:
             assert cell.turntable is not None  # uses_turntable raises otherwise
             body += turntable_definition(self.table, cell.turntable)
-        add(f"# t2a: {len(plan.components)} components for a {report.robot.upper()}")
+        add(f"# t2a: {title} for a {report.robot.upper()}")
         for c in comments:
             add("# " + sanitize_comment(c))
-        add(f"# checked build time {report.total_time:.1f} s; joint speed {self.v_j:.3f} rad/s")
+        add(
+            f"# checked {report.kind} time {report.total_time:.1f} s; joint speed "
+            f"{self.v_j:.3f} rad/s"
+        )
         if use_table:
             assert cell.turntable is not None
             tt = cell.turntable
@@ -407,13 +456,19 @@ class _Writer:
         return body
 
     def component(self, check: ComponentCheck, comp: Component, cell: Cell) -> list[str]:
-        """One component's lines: a comment, the refill wait, its motion and gripper calls."""
+        """One component's lines: a comment, the operator's stop, its motion and gripper calls.
+
+        A removal (an edit's step) picks the part from the structure and puts it
+        on its stack; its segments run in the same order of steps.
+        """
         lib = self.library
         where = ", ".join(f"{v:.3f}" for v in comp.pose[:3])
         label = "" if comp.label is None else f", label {comp.label}"
-        body = [f"# component {check.index}: {comp.kind} at ({where}) m{label}"]
-        if check.refill and cell.s1_refill_input is not None:
-            body += refill_wait(cell.s1_refill_input)
+        head = "component" if check.action == "place" else "removal"
+        body = [f"# {head} {check.index}: {comp.kind} at ({where}) m{label}"]
+        stop = "refill" if check.refill else "empty" if check.empty else None
+        if stop is not None and cell.s1_refill_input is not None:
+            body += operator_wait(cell.s1_refill_input, _STOPS[stop, comp.s])
         if not check.ok:
             bad = check.failure()
             reason = sanitize_comment(bad.reason if bad else "not checked")

@@ -7,7 +7,8 @@ in the report that it can check quickly (vectorised, a few milliseconds for
 20,000 segments):
 
 - the report was made for this plan: its ``plan_digest`` is the SHA-256 of the
-  plan's JSON (`t2a.robot.report.plan_digest`); a report without one (an older
+  plan's JSON (`t2a.robot.report.plan_digest`; of the `t2a.EditPlan` for an
+  edit's report, `t2a.check_edit`); a report without one (an older
   t2a, or made by hand) is refused too;
 - it was made in this cell: the same robot model, TCP and home;
 - its joint speed limits are within the robot's published ones;
@@ -47,7 +48,7 @@ import numpy as np
 from t2a.errors import ExecutionError, FeasibilityError
 
 if TYPE_CHECKING:
-    from t2a.models import AssemblyPlan, Cell
+    from t2a.models import AssemblyPlan, Cell, EditPlan
     from t2a.models.feasibility import FeasibilityReport, Segment
     from t2a.robot.params import URParams
 
@@ -283,19 +284,23 @@ _AGAIN = (
 )
 
 
-def check_motion(plan: AssemblyPlan, report: FeasibilityReport, cell: Cell | None = None) -> None:
+def check_motion(
+    plan: AssemblyPlan | EditPlan, report: FeasibilityReport, cell: Cell | None = None
+) -> None:
     """Refuse a report whose motion is not the checked motion of ``plan`` in ``cell``.
 
     See the module for what is checked. Only the segments a program runs are
-    checked: those of the components that passed, and the way home.
+    checked: those of the components that passed, and the way home. ``plan``
+    may be an edit (its ``cell`` defaults to the built plan's).
 
     Raises:
         FeasibilityError: naming the first problem, and saying to re-run the check.
     """
+    from t2a.models import AssemblyPlan
     from t2a.robot.params import ur_params
     from t2a.robot.report import plan_digest
 
-    cell = cell or plan.cell
+    cell = cell or (plan.cell if isinstance(plan, AssemblyPlan) else plan.built.cell)
     if report.plan_digest is None:
         raise FeasibilityError(
             "this feasibility report does not record which plan it checked (no plan_digest: "

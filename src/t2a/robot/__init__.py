@@ -16,6 +16,7 @@ from t2a._lazy import lazy_exports
 if TYPE_CHECKING:
     from t2a.robot.check import check_plan
     from t2a.robot.context import CheckSettings
+    from t2a.robot.edit_check import check_edit
     from t2a.robot.envelope import CellEnvelope, cell_envelope
     from t2a.robot.frames import held_size, matrix_to_pose, pose_to_matrix, table_turn
     from t2a.robot.kinematics import UR20, URArm, analytic_ik
@@ -43,6 +44,7 @@ __all__ = [
     "analytic_ik",
     "apply_placement",
     "cell_envelope",
+    "check_edit",
     "check_plan",
     "held_size",
     "matrix_to_pose",
@@ -74,6 +76,7 @@ __getattr__, __dir__ = lazy_exports(
         "analytic_ik": "t2a.robot.kinematics",
         "apply_placement": "t2a.robot.placement",
         "cell_envelope": "t2a.robot.envelope",
+        "check_edit": "t2a.robot.edit_check",
         "check_plan": "t2a.robot.check",
         "held_size": "t2a.robot.frames",
         "matrix_to_pose": "t2a.robot.frames",

@@ -22,6 +22,11 @@ off the centre of its outer face and tilted tools
 full. A failing component reports the
 failure that came nearest to passing (motion over standing still over reach)
 and how every angle ended. Angles in rad, lengths in m.
+
+A component taken off the structure (``drop``, `t2a.robot.edit_check`) goes
+through the same angles, screens and grasps: they test the arm at its pose in
+the structure, which a removal reaches at ``above_pick`` and ``pick``, and a
+failure there is named so.
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ import numpy as np
 
 from t2a.errors import FeasibilityError
 from t2a.models import Component
-from t2a.models.feasibility import ComponentCheck
+from t2a.models.feasibility import ComponentCheck, Step
 from t2a.robot.context import CheckContext
 from t2a.robot.frames import pose_to_matrix, table_turn
 from t2a.robot.grasps import Grasp, screen
@@ -75,6 +80,7 @@ def check_component(
     table: float,
     *,
     search_grasps: bool = True,
+    drop: np.ndarray | None = None,
 ) -> tuple[ComponentCheck, np.ndarray]:
     """Check component ``i`` from joints ``q_prev`` (rad), the table at ``table`` (rad).
 
@@ -82,6 +88,8 @@ def check_component(
     retried with other grasps: a few centimetres do not bring them in; a
     candidate grasp that fails the screen is skipped before its motion is
     checked. ``search_grasps=False`` leaves out the off-centre and tilted grasps.
+    With ``drop`` (a pose on its stack, build frame) the component, standing in
+    the structure, is taken off and put down there (`Attempt`).
 
     Returns:
         The component's result, and the joints the arm ends at (``q_prev`` when it fails).
@@ -95,18 +103,20 @@ def check_component(
             f"from S0 and panels from S1. Fix the plan (t2a.plan_assembly sets this)."
         )
     at_target = ctx.tcp_base(pose_to_matrix(comp.pose))
+    removing = drop is not None
     if comp.approach[2] > 0.5:
         return failed(
             i,
             comp,
-            "pre_place",
+            "above_pick" if removing else "pre_place",
             f"the approach {np.round(comp.approach, 3).tolist()} comes up from below; the "
             "gripper places only from above or from the side (leave downward faces out)",
             tcp=at_target,
         ), q_prev
     off = off_plate(ctx, comp)
     if off:
-        return failed(i, comp, "place", off, reachable=True, tcp=at_target), q_prev
+        step: Step = "pick" if removing else "place"
+        return failed(i, comp, step, off, reachable=True, tcp=at_target), q_prev
     ctx.scene.excuse(ctx.corners.get(i, ()))
     settings = ctx.settings
     angles = table_angles(ctx.stops, table)
@@ -117,7 +127,7 @@ def check_component(
     centred = Grasp(comp.kind, ctx.lib)
     quarters = [(np.zeros(2), np.zeros(2), k) for k in yaw_indices(comp.kind, ctx.lib)]
     for angle in angles:
-        far = reach_failure(ctx, i, angle)
+        far = _in_structure(reach_failure(ctx, i, angle), removing)
         if far is not None:
             outcomes[OUT_OF_REACH] += 1
             if best is None:
@@ -127,12 +137,13 @@ def check_component(
             outcomes[NOT_TRIED] += 1
             continue
         screened += 1
-        fail = screen(ctx, i, comp, picked, angle, quarters, q_prev)
+        fail = _in_structure(screen(ctx, i, comp, picked, angle, quarters, q_prev), removing)
         if fail is None:
             tried += 1
-            result, q = attempt(ctx, Attempt(i, comp, picked, centred, table, angle), q_prev)
+            att = Attempt(i, comp, picked, centred, table, angle, drop)
+            result, q = attempt(ctx, att, q_prev)
             if result.ok:
-                stuck = _stranded(ctx, i, comp, picked, result.table_angle, q)
+                stuck = _stranded(ctx, i, comp, picked, result.table_angle, q, removing=removing)
                 if stuck is None:
                     return result, q
                 result = failed(i, comp, "retreat", stuck, reachable=True, tcp=ctx.tcp_at(q))
@@ -145,24 +156,44 @@ def check_component(
         if best is None or rank > best[0]:
             best = (rank, angle, result)
         bad = result.failure()
-        if bad is not None and bad.step in ("pre_place", "place", "retreat") and bad.reachable:
+        near = ("above_pick", "pick", "lift") if removing else ("pre_place", "place", "retreat")
+        if bad is not None and bad.step in near and bad.reachable:
             retry.append(angle)
     assert best is not None
     wide = max(settings.max_grasp_shift, settings.max_grasp_tilt) > 0
     if comp.kind == "panel" and wide and search_grasps:
         budget = [settings.max_grasp_tries, settings.max_grasp_screens]  # left, all angles
         for angle in retry[: settings.max_grasp_angles]:
-            found = _grasp_search(ctx, i, comp, q_prev, picked, table, angle, budget)
+            found = _grasp_search(ctx, i, comp, q_prev, picked, table, angle, budget, drop)
             if found is not None:
                 return found
     return at_every_angle(best[2], best[1], outcomes), q_prev
 
 
+def _in_structure(fail: StepFailure | None, removing: bool) -> StepFailure | None:
+    """A screen's failure at the pose in the structure, named for the step that goes there:
+    ``pre_place`` and ``place`` when building, ``above_pick`` and ``pick`` when taking off."""
+    if fail is None or not removing:
+        return fail
+    step: Step = "above_pick" if fail.step == "pre_place" else "pick"
+    reason = fail.reason.replace("at pre-place", "above the part").replace(
+        "at place", "at the part"
+    )
+    return StepFailure(step, reason, fail.tcp, reachable=fail.reachable)
+
+
 def _stranded(
-    ctx: CheckContext, i: int, comp: Component, picked: int, angle: float, q: np.ndarray
+    ctx: CheckContext,
+    i: int,
+    comp: Component,
+    picked: int,
+    angle: float,
+    q: np.ndarray,
+    *,
+    removing: bool = False,
 ) -> str | None:
-    """Why the arm cannot go on from joints ``q`` (rad) after placing component ``i``,
-    or None.
+    """Why the arm cannot go on from joints ``q`` (rad) after placing component ``i``
+    (or, ``removing``, after putting it down on its stack), or None.
 
     Only an arm that ends with its upper arm below the shoulder's horizontal
     (shoulder lift, wrapped, in (0, pi) rad) is tested, by the transit back to the
@@ -174,7 +205,9 @@ def _stranded(
     if not 0.0 < lift < math.pi:
         return None
     home = np.asarray(ctx.cell.home_q, float)
-    state = SceneState(placed=i + 1, stack_picked=picked + (comp.s == 1), table=angle)
+    placed = i if removing else i + 1
+    stack = picked + (comp.s == 1) * (-1 if removing else 1)
+    state = SceneState(placed=placed, stack_picked=stack, table=angle)
     try:
         transit(
             ctx,
@@ -184,7 +217,7 @@ def _stranded(
             ctx.tcp_at(q),
             home,
             ctx.tcp_at(home),
-            ctx.tops[i + 1],
+            ctx.tops[placed],
         )
     except StepFailure as f:
         return (
@@ -203,11 +236,13 @@ def _grasp_search(
     table: float,
     angle: float,
     budget: list[int],
+    drop: np.ndarray | None,
 ) -> tuple[ComponentCheck, np.ndarray] | None:
     """The first off-centre or tilted grasp of a panel that passes at ``angle``, if any.
 
-    The table stands at ``table`` for the pick. ``budget`` holds the number of
-    full checks and of screens still allowed; each one spends one.
+    The table stands at ``table`` before the attempt; ``drop`` as for
+    `check_component`. ``budget`` holds the number of full checks and of
+    screens still allowed; each one spends one.
     """
     pose = table_turn(angle) @ pose_to_matrix(comp.pose)
     to_robot = ctx.base[:3, 3] - pose[:3, 3]
@@ -226,7 +261,7 @@ def _grasp_search(
                 continue
             budget[0] -= 1
             grasp = Grasp(comp.kind, ctx.lib, shift, tilt, yaw_place=k)
-            alt, q_alt = attempt(ctx, Attempt(i, comp, picked, grasp, table, angle), q_prev)
+            alt, q_alt = attempt(ctx, Attempt(i, comp, picked, grasp, table, angle, drop), q_prev)
             if alt.ok:
                 return alt, q_alt
     return None

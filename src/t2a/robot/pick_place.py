@@ -6,17 +6,27 @@
 the part) and `place` (to pre-place, along the approach, back: `Placed`).
 Each check says the scene it runs in (`SceneState`). Poses are 4x4 TCP poses
 in the robot Base frame unless named build; joints in rad; angles in rad.
+
+The same steps take a part off the structure back onto its stack (an edit or
+a disassembly, `t2a.robot.edit_check`): an `Attempt` with a ``drop`` pose picks
+at the component's pose in the structure (``above_pick`` is ``h_safe`` back
+along its approach, ``pick`` moves in along it, ``lift`` pulls the part off
+against it) and places at ``drop`` on the stack from above (``pre_place``
+``h_safe`` over it, ``place`` down, ``retreat`` up). The table turns first,
+with the arm where the last step left it, to the angle the part is picked at.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from t2a.models import Component
-from t2a.models.feasibility import ComponentCheck, MotionStepCheck, Segment
+from t2a.models import Component, ComponentLibrary
+from t2a.models.feasibility import ComponentCheck, MotionStepCheck, Segment, Step
 from t2a.robot.context import CheckContext
 from t2a.robot.frames import matrix_to_pose, pose_to_matrix
 from t2a.robot.grasps import Grasp, candidates, place_frames
@@ -31,7 +41,15 @@ __all__ = ["Attempt", "Picked", "Placed", "attempt", "pick", "place", "turn"]
 @dataclass(frozen=True, eq=False)
 class Attempt:
     """What is tried: component ``index`` with ``grasp``, picked at ``table_from`` and
-    placed at ``table_to`` (turntable angles, rad), ``picked`` panels gone from S1."""
+    placed at ``table_to`` (turntable angles, rad), ``picked`` panels gone from S1.
+
+    With ``drop`` (a pose on the part's stack: build frame, m, rotation
+    vector) the part is taken off the structure instead: the table turns to
+    ``table_to`` first, the part is picked from its place in the structure
+    (component ``index`` of the check's plan, standing until it is picked) and
+    put down at ``drop``; ``picked`` panels are gone from a full S1 stack
+    before it lands.
+    """
 
     index: int
     comp: Component
@@ -39,31 +57,109 @@ class Attempt:
     grasp: Grasp
     table_from: float
     table_to: float
+    drop: np.ndarray | None = None
+
+    @property
+    def removing(self) -> bool:
+        """The part comes off the structure onto its stack."""
+        return self.drop is not None
+
+    def pick_frames(self, ctx: CheckContext) -> tuple[np.ndarray, np.ndarray]:
+        """The part where it is picked (cell frame, 4x4) and the move (4x4) to before it."""
+        if self.removing:
+            return place_frames(ctx, self.comp, self.table_to)
+        lib = ctx.lib
+        source = pose_to_matrix(ctx.cell.pick_pose(self.comp.s, self.picked, lib.panel_thickness))
+        return source, _up(ctx)
+
+    def place_frames(self, ctx: CheckContext) -> tuple[np.ndarray, np.ndarray]:
+        """The part where it is placed (cell frame, 4x4) and the move (4x4) to before it."""
+        if self.drop is not None:
+            return pose_to_matrix(self.drop), _up(ctx)
+        return place_frames(ctx, self.comp, self.table_to)
+
+    def pick_grasp(
+        self, lib: ComponentLibrary
+    ) -> tuple[Callable[[int], np.ndarray], tuple[int, ...]]:
+        """The grasp (TCP in the part frame per quarter turn) and the turns tried at the pick.
+
+        A part taken off the structure is picked with the grasp a build places it
+        with (its turn fixed when the grasp's is), and put down with the stack's.
+        """
+        if self.removing:
+            return self.grasp.at_place, self._fixed(lib)
+        return self.grasp.at_pick, yaw_indices(self.comp.kind, lib)
+
+    def place_grasp(
+        self, lib: ComponentLibrary
+    ) -> tuple[Callable[[int], np.ndarray], tuple[int, ...]]:
+        """The grasp and the quarter turns tried at the place (`pick_grasp` for removals)."""
+        if self.removing:
+            return self.grasp.at_pick, yaw_indices(self.comp.kind, lib)
+        return self.grasp.at_place, self._fixed(lib)
+
+    def _fixed(self, lib: ComponentLibrary) -> tuple[int, ...]:
+        """The quarter turns at the part's place in the structure: the grasp's own, or all."""
+        k = self.grasp.yaw_place
+        return yaw_indices(self.comp.kind, lib) if k is None else (k,)
+
+    def grasp_yaw(self, at_pick: int, at_place: int | None) -> tuple[int, int]:
+        """`ComponentCheck.grasp_yaw` from the turns at the pick and the place.
+
+        Ordered (at the source or stack, at the structure) for both directions, so
+        `ComponentCheck.grasp` names the ends as a build does. An unknown turn is
+        the grasp's own, or 0.
+        """
+        own = 0 if self.grasp.yaw_place is None else self.grasp.yaw_place
+        if self.removing:
+            return (0 if at_place is None else at_place, at_pick)
+        return (at_pick, own if at_place is None else at_place)
 
     def before_pick(self) -> SceneState:
-        """The scene on the way to the source: the part waits there."""
+        """The scene on the way to the part: it waits at the source, or in the structure."""
+        if self.removing:
+            return SceneState(
+                placed=self.index + 1,
+                source_parts=(self.comp.s != 0, True),
+                stack_picked=self.picked,
+                table=self.table_to,
+            )
         return SceneState(placed=self.index, stack_picked=self.picked, table=self.table_from)
 
     def holding(self, hold: tuple[str, np.ndarray], table: float) -> SceneState:
-        """The scene with the part in the gripper (``hold``: kind, part in the TCP frame)."""
+        """The scene with the part in the gripper (``hold``: kind, part in the TCP frame).
+
+        A returned cube's place at S0 is empty; a returned panel lands on the stack.
+        """
         s = self.comp.s
         return SceneState.of(
             placed=self.index,
             holding=hold,
-            source_parts=(s != 0, s != 1),
-            stack_picked=self.picked + (s == 1),
+            source_parts=(s != 0, s != 1 or self.removing),
+            stack_picked=self.picked + (s == 1 and not self.removing),
             table=table,
         )
 
     def after_place(self) -> SceneState:
-        """The scene with the part placed and the gripper empty."""
+        """The scene with the part placed (in the structure or on its stack), the gripper empty."""
         s = self.comp.s
+        if self.removing:
+            return SceneState(
+                placed=self.index, stack_picked=self.picked - (s == 1), table=self.table_to
+            )
         return SceneState(
             placed=self.index + 1,
             source_parts=(s != 0, s != 1),
             stack_picked=self.picked + (s == 1),
             table=self.table_to,
         )
+
+
+def _up(ctx: CheckContext) -> np.ndarray:
+    """The move (4x4) ``h_safe`` straight up, to above a part on a source or a stack."""
+    up = np.eye(4)
+    up[2, 3] = ctx.cell.safe_height
+    return up
 
 
 @dataclass(frozen=True, eq=False)
@@ -112,10 +208,9 @@ def pick(ctx: CheckContext, att: Attempt, q_prev: np.ndarray) -> Picked:
         StepFailure: the first failure, when no quarter turn passes.
     """
     i, comp, lib = att.index, att.comp, ctx.lib
-    source = pose_to_matrix(ctx.cell.pick_pose(comp.s, att.picked, lib.panel_thickness))
-    up = np.eye(4)
-    up[2, 3] = ctx.cell.safe_height
-    tries = candidates(ctx, att.grasp.at_pick, yaw_indices(comp.kind, lib), source, up, q_prev)
+    source, up = att.pick_frames(ctx)
+    grip, yaws = att.pick_grasp(lib)
+    tries = candidates(ctx, grip, yaws, source, up, q_prev)
     first: StepFailure | None = None
     for c in tries:
         if c.q is None:
@@ -124,8 +219,8 @@ def pick(ctx: CheckContext, att: Attempt, q_prev: np.ndarray) -> Picked:
             )
             continue
         t_above, t_pick = c.before, c.at
-        hold = ("structural" if comp.s == 0 else "panel", np.linalg.inv(att.grasp.at_pick(c.yaw)))
-        table = att.table_from
+        hold = ("structural" if comp.s == 0 else "panel", np.linalg.inv(grip(c.yaw)))
+        table = att.table_to if att.removing else att.table_from
         try:
             into, q_above = transit(
                 ctx,
@@ -135,7 +230,7 @@ def pick(ctx: CheckContext, att: Attempt, q_prev: np.ndarray) -> Picked:
                 ctx.tcp_at(q_prev),
                 c.q,
                 t_above,
-                ctx.tops[i],
+                ctx.tops[i + att.removing],
             )
             down, length, speed = line(ctx, q_above, t_above, t_pick, "pick")
             collide_path(ctx, att.before_pick(), down, "pick", dense=False, tcp=t_pick)
@@ -167,36 +262,49 @@ def pick(ctx: CheckContext, att: Attempt, q_prev: np.ndarray) -> Picked:
     raise first
 
 
-def turn(ctx: CheckContext, att: Attempt, picked: Picked) -> Segment | None:
-    """The table's turn from ``table_from`` to ``table_to``, the arm waiting above the
-    source with the part; ``None`` when the angles are the same.
+def turn(
+    ctx: CheckContext, att: Attempt, picked: Picked | None, q_wait: np.ndarray | None = None
+) -> Segment | None:
+    """The table's turn from ``table_from`` to ``table_to``; ``None`` when the angles agree.
+
+    The arm waits above the source holding the part (``picked``); for a part
+    taken off the structure (``picked`` None) it waits empty at ``q_wait``
+    (rad), where the step before left it, and the turn is that of ``above_pick``.
 
     Raises:
-        StepFailure: the turn sweeps the structure into the arm (at ``pre_place``).
+        StepFailure: the turn sweeps the structure into the arm.
     """
     start, end = att.table_from, att.table_to
     if end == start:
         return None
     table = ctx.cell.turntable
     assert table is not None
-    ctx.scene.set_state(att.holding(picked.hold, start))
-    hits = ctx.scene.turn_collisions(picked.q_above, start, end, ctx.settings.resolution)
+    step: Step
+    if picked is None:
+        assert q_wait is not None
+        step, holding, q, where = "above_pick", False, q_wait, "where the last step left it"
+        ctx.scene.set_state(dataclasses.replace(att.before_pick(), table=start))
+    else:
+        step, holding, q, where = "pre_place", True, picked.q_above, "above the source"
+        ctx.scene.set_state(att.holding(picked.hold, start))
+    t_wait = ctx.tcp_at(q) if picked is None else picked.t_above
+    hits = ctx.scene.turn_collisions(q, start, end, ctx.settings.resolution)
     if hits:
         raise StepFailure(
-            "pre_place",
+            step,
             f"the turntable's turn from {math.degrees(start):.0f} to "
             f"{math.degrees(end):.0f} deg sweeps the structure into the arm "
-            f"waiting above the source: {hits[0]}",
-            picked.t_above,
+            f"waiting {where}: {hits[0]}",
+            t_wait,
         )
     return Segment(
         kind="turn",
-        step="pre_place",
+        step=step,
         component=att.index,
-        holding=True,
-        path=np.array([picked.q_above, picked.q_above]),
-        tcp_start=matrix_to_pose(picked.t_above),
-        tcp_end=matrix_to_pose(picked.t_above),
+        holding=holding,
+        path=np.array([q, q]),
+        tcp_start=matrix_to_pose(t_wait),
+        tcp_end=matrix_to_pose(t_wait),
         duration=table.turn_duration(start, end),
         table=(start, end),
     )
@@ -212,12 +320,10 @@ def place(ctx: CheckContext, att: Attempt, picked: Picked) -> Placed:
     Raises:
         StepFailure: the first failure, when no quarter turn passes.
     """
-    i, comp, angle = att.index, att.comp, att.table_to
-    target, back = place_frames(ctx, comp, angle)
-    yaws = (
-        yaw_indices(comp.kind, ctx.lib) if att.grasp.yaw_place is None else (att.grasp.yaw_place,)
-    )
-    tries = candidates(ctx, att.grasp.at_place, yaws, target, back, picked.q_above)
+    i, angle = att.index, att.table_to
+    target, back = att.place_frames(ctx)
+    grip, yaws = att.place_grasp(ctx.lib)
+    tries = candidates(ctx, grip, yaws, target, back, picked.q_above)
     carrying = att.holding(picked.hold, angle)
     first: StepFailure | None = None
     for c in tries:
@@ -295,7 +401,7 @@ def attempt(
     """
     i, comp, grasp = att.index, att.comp, att.grasp
     cell = ctx.cell
-    if comp.s == 1 and att.picked >= cell.s1_count:
+    if comp.s == 1 and att.picked >= cell.s1_count and not att.removing:
         return failed(
             i,
             comp,
@@ -304,8 +410,12 @@ def attempt(
             "has no refill (set Cell.s1_refill_input, or a larger Cell.s1_count)",
         ), q_prev
     try:
-        picked = pick(ctx, att, q_prev)
-        turned = turn(ctx, att, picked)
+        if att.removing:  # the table turns first, to where the part is picked
+            turned = turn(ctx, att, None, q_prev)
+            picked = pick(ctx, att, q_prev)
+        else:
+            picked = pick(ctx, att, q_prev)
+            turned = turn(ctx, att, picked)
     except StepFailure as f:
         return failed_from(i, comp, f), q_prev
     shift = (float(grasp.shift[0]), float(grasp.shift[1]))
@@ -324,12 +434,17 @@ def attempt(
             label=comp.label,
             pose=comp.pose,
             steps=tuple(steps),
-            grasp_yaw=(picked.yaw, 0 if grasp.yaw_place is None else grasp.yaw_place),
+            grasp_yaw=att.grasp_yaw(picked.yaw, None),
             grasp_shift=shift,
             grasp_tilt=tilt,
             table_angle=att.table_to,
         ), q_prev
-    segments = [*picked.segments, *(() if turned is None else (turned,)), *placed.segments]
+    turns = () if turned is None else (turned,)
+    segments = (
+        [*turns, *picked.segments, *placed.segments]
+        if att.removing
+        else [*picked.segments, *turns, *placed.segments]
+    )
     cycle = sum(s.duration for s in segments) + 2 * ctx.settings.gripper_time
     return ComponentCheck(
         index=i,
@@ -338,7 +453,7 @@ def attempt(
         pose=comp.pose,
         steps=(*picked.steps, *placed.steps),
         segments=tuple(segments),
-        grasp_yaw=(picked.yaw, placed.yaw),
+        grasp_yaw=att.grasp_yaw(picked.yaw, placed.yaw),
         grasp_shift=shift,
         grasp_tilt=tilt,
         cycle_time=cycle,

@@ -30,7 +30,7 @@ from t2a.models.feasibility import (
 from t2a.robot.motion import sample_line, sample_transit
 
 if TYPE_CHECKING:
-    from t2a.models import AssemblyPlan, Turntable
+    from t2a.models import AssemblyPlan, EditPlan, Turntable
 
 __all__ = [
     "STEPS",
@@ -106,12 +106,13 @@ def turn_angles(
     return start + np.sign(delta) * np.clip(s, 0.0, dist)
 
 
-def plan_digest(plan: AssemblyPlan) -> str:
+def plan_digest(plan: AssemblyPlan | EditPlan) -> str:
     """Hex SHA-256 of the plan's model JSON (``plan.model_dump_json()``).
 
     It survives ``plan.json`` (`t2a.assembly.export.save_plan` and `load_plan`
     give back the same JSON), and changes with any component, the library, the
-    cell, the prompt or the labels.
+    cell, the prompt or the labels. An `t2a.EditPlan`'s digest covers both its
+    plans and its steps (`t2a.check_edit`).
     """
     return hashlib.sha256(plan.model_dump_json().encode("utf-8")).hexdigest()
 
