@@ -38,7 +38,7 @@ from t2a.assembly.components import UP, direction_index
 from t2a.assembly.cube_order import order_cubes
 from t2a.assembly.edit_checks import edit_problems, edit_stability, raise_problems
 from t2a.assembly.edit_stacks import filled_after_build, stack_steps
-from t2a.assembly.verify import _name
+from t2a.assembly.verify import describe
 from t2a.errors import Blocker, EditError, PlanError
 from t2a.models import NORMALS, AssemblyPlan, Component
 from t2a.models.edit import EditPlan, StackFill
@@ -281,7 +281,7 @@ def _keys(plan: AssemblyPlan, offset: tuple[int, int, int], which: str) -> dict[
         key = (c.kind, tuple(int(v) + o for v, o in zip(c.voxel, offset)), c.face)
         if key in out:
             raise PlanError(
-                f"the {which} plan holds the {_name(c)} twice (steps {out[key]} and {i}); "
+                f"the {which} plan holds the {describe(c)} twice (steps {out[key]} and {i}); "
                 f"t2a.verify_sequence shows what else is wrong with it"
             )
         out[key] = i
@@ -353,9 +353,9 @@ def _hanging(built: AssemblyPlan, hanging: list[_Pair], removed: list[int]) -> N
             if n in gone
         }
     )
-    shown = ", ".join(f"the {_name(comps[i])} (built step {i})" for i, _ in hanging[:3])
+    shown = ", ".join(f"the {describe(comps[i])} (built step {i})" for i, _ in hanging[:3])
     if holders:
-        held = ", ".join(f"the {_name(comps[i])} (built step {i})" for i in holders[:5])
+        held = ", ".join(f"the {describe(comps[i])} (built step {i})" for i in holders[:5])
         why = (
             f"they rest on cubes the wanted plan leaves out: {held}; keep those cubes in the "
             f"wanted plan, or leave out what rests on them too"

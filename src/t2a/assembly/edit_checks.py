@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from t2a.assembly.stability import GRAVITY
 from t2a.assembly.stability_program import build_program
 from t2a.assembly.stability_states import States
-from t2a.assembly.verify import Violation, _name, verify_sequence
+from t2a.assembly.verify import Violation, describe, verify_sequence
 from t2a.errors import Blocker, EditError
 from t2a.models import Component
 from t2a.models.edit import EditPlan
@@ -86,11 +86,11 @@ def _problem(edit: EditPlan, phase: int, v: Violation) -> EditProblem:
     plan, index, step = _origin(edit, phase, v.step)
     c = _component(edit, plan, index)
     me = Blocker(plan, index, c.kind, c.voxel)
-    what = f"the {_name(c)} ({plan} step {index})"
+    what = f"the {describe(c)} ({plan} step {index})"
     if v.code != "blocked" or step is None:
         return EditProblem(
             f"the {plan} plan is unsound at step {index}: {v.message.split(': ', 1)[-1]} "
-            f"({_name(c)}); t2a.verify_sequence shows it",
+            f"({describe(c)}); t2a.verify_sequence shows it",
             (me,),
         )
     verb = "come off: its way out" if phase == 0 else "go on: its way in"
@@ -117,7 +117,7 @@ def _problem(edit: EditPlan, phase: int, v: Violation) -> EditProblem:
     if stuck is not None:
         why += "; no way from above or from the side is free either"
     return EditProblem(
-        f"{what} cannot {verb} is blocked by the {_name(b)} ({bplan} step {bindex}), {why}",
+        f"{what} cannot {verb} is blocked by the {describe(b)} ({bplan} step {bindex}), {why}",
         (Blocker(bplan, bindex, b.kind, b.voxel),),
         in_way,
         stuck,

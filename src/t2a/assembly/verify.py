@@ -26,7 +26,7 @@ from t2a.assembly.corridor import CUBE, PANEL, World, corridor_blockers
 from t2a.models import DIRECTIONS, NORMALS, AssemblyPlan, Component
 from t2a.models.base import T2AModel
 
-__all__ = ["Violation", "verify_sequence"]
+__all__ = ["Violation", "describe", "verify_sequence"]
 
 _STEP = NORMALS.astype(np.int64)
 
@@ -44,7 +44,9 @@ class Violation(T2AModel):
     )
 
 
-def _name(c: Component) -> str:
+def describe(c: Component) -> str:
+    """A component as messages name it: "cube at voxel (1, 0, 2)", "panel on +z of voxel
+    (1, 0, 2) (label 4)"."""
     if c.kind == "structural":
         return f"cube at voxel {c.voxel}"
     label = f" (label {c.label})" if c.label is not None else ""
@@ -69,7 +71,7 @@ class _Found:
         texts = text if isinstance(text, list) else [text] * len(idx)
         by = blockers if blockers is not None else [None] * len(idx)
         for i, msg, b in zip(idx.tolist(), texts, by):
-            self.items.append((i, code, f"{_name(self.comps[i])}: {msg}", b))
+            self.items.append((i, code, f"{describe(self.comps[i])}: {msg}", b))
 
 
 def verify_sequence(plan: AssemblyPlan) -> list[Violation]:
@@ -243,7 +245,7 @@ def _corridors(
         by: list[int | None] = []
         for kind, step in zip(k[sel].tolist(), s[sel].tolist()):
             if kind in (CUBE, PANEL):
-                what = f"the {_name(found.comps[step])} placed at step {step}"
+                what = f"the {describe(found.comps[step])} placed at step {step}"
             else:
                 what = "the build plate"
             texts.append(f"approach within the safe height is blocked by {what}")
