@@ -2,7 +2,8 @@
 
 Each takes ``(plan, cell, feasibility, **options)``; the ``urscript`` and
 ``ursocket`` executors also take a `t2a.EditPlan` as the plan (checked by
-`t2a.check_edit`) and write its edit or disassembly program. Registering them loads
+`t2a.check_edit`) and write its edit or disassembly program, and ``pybullet``
+simulates it (`t2a.executors.pybullet_sim.simulate`). Registering them loads
 no solver: the check, the controller links and PyBullet are imported inside
 the ``execute`` that needs them. With no feasibility report
 the plan is checked first (`t2a.check_plan`), so what runs is always what was
@@ -164,7 +165,8 @@ class URSocketExecutor(Executor):
 
 
 class PyBulletExecutor(Executor):
-    """Builds the plan in PyBullet and measures it (the reference executor)."""
+    """Builds the plan, or carries out the edit, in PyBullet and measures it (the
+    reference executor)."""
 
     name = "pybullet"
     description = "PyBullet simulation: placement error, unplanned contacts, settling"
@@ -173,10 +175,9 @@ class PyBulletExecutor(Executor):
         """`t2a.executors.pybullet_sim.SimOptions`: step, settling, contacts, frames."""
 
     def execute(self, plan: Any, cell: Any, feasibility: Any, **options: Any) -> Any:
-        """Simulate the build and return the measurements."""
+        """Simulate the build, edit or disassembly and return the measurements."""
         from t2a.executors.pybullet_sim import simulate
 
-        _build_only(plan, self.name)
         opts = self.parse_options(options)
         cell, feasibility = _checked(plan, cell, feasibility)
         return simulate(plan, feasibility, cell, **opts.model_dump())

@@ -108,10 +108,13 @@ def execution_report(
     """The executor's report from the per-component measurements.
 
     Args:
-        results: component index -> ``position_error`` (m), ``angle_error`` (rad)
-            and ``contacts`` (set of names), for the components released.
-        settled: displacement while settling (m) per component.
-        final_pos: final position (cell frame, m) per component.
+        plan: the plan whose structure stands at the end (an edit's wanted plan).
+        report: the checked motion; one result row per ``report.components`` entry
+            (a component of a build, a step of an edit).
+        results: row index -> ``position_error`` (m), ``angle_error`` (rad)
+            and ``contacts`` (set of names), for the parts released.
+        settled: displacement while settling (m) per row.
+        final_pos: final position (cell frame, m) per component of ``plan``.
         run: the run's ``sim_time``, ``wall_time``, ``table_angle``, ``steps``
             and ``settle_steps``; the errors are added here.
         files: frames and GIF written.
@@ -122,12 +125,17 @@ def execution_report(
     for check in report.components:
         r = results.get(check.index)
         if r is None or "position_error" not in r:
-            comps.append(ComponentResult(index=check.index, kind=check.kind, placed=False))
+            comps.append(
+                ComponentResult(
+                    index=check.index, kind=check.kind, action=check.action, placed=False
+                )
+            )
             continue
         comps.append(
             ComponentResult(
                 index=check.index,
                 kind=check.kind,
+                action=check.action,
                 placed=r["position_error"] <= tolerance,
                 position_error=r["position_error"],
                 angle_error=r["angle_error"],
@@ -159,9 +167,10 @@ def execution_report(
     }
     bad = [c.index for c in comps if not c.placed]
     touched = [c.index for c in comps if c.contacts]
-    message = "all components placed within tolerance without unplanned contact"
+    rows = "components" if report.kind == "build" else "steps"
+    message = f"all {rows} placed within tolerance without unplanned contact"
     if not ok:
-        message = f"not placed: {bad[:20]}; unplanned contacts: {touched[:20]}"
+        message = f"{rows} not placed: {bad[:20]}; unplanned contacts: {touched[:20]}"
     return ExecutionReport(
         executor="pybullet",
         ok=ok,

@@ -32,15 +32,16 @@ from __future__ import annotations
 
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from t2a.errors import ExecutionError
 from t2a.executors.validate import check_motion
-from t2a.models import AssemblyPlan, Cell
+from t2a.models import AssemblyPlan, Cell, EditPlan
 from t2a.models.execution import ExecutionReport
 from t2a.robot.corners import inside_corners
 from t2a.robot.frames import pose_to_matrix, table_turn
@@ -49,7 +50,9 @@ from t2a.robot.report import FeasibilityReport, Timeline
 if TYPE_CHECKING:
     from t2a.executors.pybullet_world import World
 
-__all__ = ["SimOptions", "simulate"]
+__all__ = ["SimOptions", "replayed", "simulate"]
+
+_R = TypeVar("_R", bound="_Replay")
 
 
 class SimOptions(BaseModel):
@@ -80,12 +83,17 @@ class SimOptions(BaseModel):
 
 
 def simulate(
-    plan: AssemblyPlan, report: FeasibilityReport, cell: Cell | None = None, **options: Any
+    plan: AssemblyPlan | EditPlan,
+    report: FeasibilityReport,
+    cell: Cell | None = None,
+    **options: Any,
 ) -> ExecutionReport:
     """Build ``plan`` in PyBullet along ``report``'s checked motion.
 
     Args:
-        plan: the plan.
+        plan: the plan; an `EditPlan` is carried out by
+            `t2a.executors.pybullet_edit.simulate_edit` (its report is then
+            `t2a.check_edit`'s).
         report: its feasibility report; components that failed the checks are skipped.
         cell: the cell (default ``plan.cell``).
         **options: the fields of `SimOptions` (``dt``, ``settle``,
@@ -107,12 +115,47 @@ def simulate(
             (`t2a.executors.validate.check_motion`).
         ExecutionError: the report turns the table and ``cell`` has no turntable.
     """
-    from t2a.executors.pybullet_results import execution_report, settle
-    from t2a.executors.pybullet_world import World
+    from t2a.executors.pybullet_results import execution_report
 
+    if isinstance(plan, EditPlan):
+        from t2a.executors.pybullet_edit import simulate_edit
+
+        return simulate_edit(plan, report, cell, **options)
     opts = SimOptions(**options)
     cell = cell or plan.cell
     check_motion(plan, report, cell)
+    run, settled, final_pos, stats, files = replayed(
+        lambda world: _Replay(world, plan, report, opts), plan, report, cell, opts
+    )
+    return execution_report(
+        plan, report, run.results, settled, final_pos, stats, files, opts.tolerance
+    )
+
+
+def replayed(
+    make: Callable[[World], _R],
+    plan: AssemblyPlan,
+    report: FeasibilityReport,
+    cell: Cell,
+    opts: SimOptions,
+) -> tuple[_R, dict[int, float], dict[int, np.ndarray], dict[str, float], list[str]]:
+    """Run ``report``'s checked motion in a new `World` of ``plan``'s library and ``cell``.
+
+    ``make`` builds the replay in the world; after it the structure it leaves
+    (`_Replay.structure`) settles under gravity.
+
+    Returns:
+        The replay, each structure part's settling displacement (m) and final
+        position (cell frame, m), keyed as `_Replay.structure` keys them, the run's
+        ``sim_time``, ``wall_time``, ``table_angle``, ``steps`` and ``settle_steps``,
+        and the frame files written.
+
+    Raises:
+        ExecutionError: the report turns the table and ``cell`` has no turntable.
+    """
+    from t2a.executors.pybullet_results import settle
+    from t2a.executors.pybullet_world import World
+
     if cell.turntable is None and any(s.kind == "turn" for s in report.segments()):
         raise ExecutionError(
             "the report turns the turntable but the cell has none: simulate it in the cell "
@@ -122,16 +165,17 @@ def simulate(
     recording = opts.frames is not None or opts.gif is not None
     with tempfile.TemporaryDirectory(prefix="t2a_pybullet_") as tmp:
         world = World(plan, cell, opts.dt, Path(tmp), clearance=max(report.margin, 0.0005))
-        run = _Replay(world, plan, report, opts)
+        run = make(world)
         try:
             wall0 = time.perf_counter()
             run.replay(tl)
             sim_time = float(tl.t[-1]) + report.gripper_time * len(tl.events)
             wall = time.perf_counter() - wall0
             final_angle = world.angle
-            now = {ci: world.body_pose(body) for ci, body in run.placed.items()}
+            standing, bodies = run.structure()
+            now = {i: world.body_pose(body) for i, body in bodies.items()}
             settled, final_pos, n_settle = settle(
-                world, plan, now, run.placed, opts.settle, opts.dt
+                world, standing, now, bodies, opts.settle, opts.dt
             )
             if recording:
                 run.images.append(_frame(world.p, opts.image_size))
@@ -145,9 +189,7 @@ def simulate(
         "steps": float(len(tl.t)),
         "settle_steps": float(n_settle),
     }
-    return execution_report(
-        plan, report, run.results, settled, final_pos, stats, files, opts.tolerance
-    )
+    return run, settled, final_pos, stats, files
 
 
 class _Replay:
@@ -229,39 +271,65 @@ class _Replay:
                 world.p.setCollisionFilterPair(self.held_body, self.placed[j], -1, -1, 0)
         self.results[ci] = {"contacts": set()}
 
+    def structure(self) -> tuple[AssemblyPlan, dict[int, int]]:
+        """What stands on the plate: a plan of it and component index -> static body."""
+        return self.plan, self.placed
+
     def _close(self, ci: int) -> None:
         """The gripper closes: the part is held where it is relative to the TCP."""
+        self._grip(ci)
+        if self.plan.components[ci].s == 1:
+            self.world.picked += 1
+            self.world.set_stack(self.world.picked)
+
+    def _grip(self, ci: int) -> None:
+        """Hold the held body by a fixed constraint at its pose relative to the TCP now."""
         world = self.world
         assert self.held_body is not None
         rel = np.linalg.inv(world.tcp_pose()) @ world.body_pose(self.held_body)
         self.constraint = world.join(world.robot, world.tcp_link, self.held_body, rel, 5000.0)
         self.held = ci
-        if self.plan.components[ci].s == 1:
-            world.picked += 1
-            world.set_stack(world.picked)
 
     def _open(self, ci: int, steps: int) -> None:
         """The gripper opens: the part is measured against its target and fixed there."""
+        comp = self.plan.components[ci]
+        target = table_turn(self.checks[ci].table_angle) @ pose_to_matrix(comp.pose)
+        self._fix(ci, comp.kind, self._release(ci, target, steps))
+
+    def _fix(self, key: int, kind: str, pose: np.ndarray) -> None:
+        """Stand a part of ``kind`` in the structure at ``pose`` (4x4, cell frame, now), a
+        static body turning with the table, as ``placed[key]``."""
+        self.placed[key] = self.world.part(kind, pose, 0.0, static=True)
+        self.world.fix_on_table(self.placed[key], pose)
+
+    def _release(self, ci: int, target: np.ndarray, steps: int) -> np.ndarray:
+        """Let the held part go for ``steps`` time steps, record its errors against
+        ``target`` (4x4, cell frame) in ``results[ci]`` and take its body away; its pose."""
         from t2a.executors.pybullet_results import angle_error
 
         world, p = self.world, self.world.p
-        assert self.held_body is not None
-        comp = self.plan.components[ci]
+        assert self.held_body is not None and self.held is not None
+        symmetric = self.quarters or self.checks[ci].kind == "structural"
         for _ in range(steps):
             p.stepSimulation()
         got = world.body_pose(self.held_body)
-        target = table_turn(self.checks[ci].table_angle) @ pose_to_matrix(comp.pose)
         self.results[ci]["position_error"] = float(np.linalg.norm(got[:3, 3] - target[:3, 3]))
-        self.results[ci]["angle_error"] = angle_error(
-            target, got, self.quarters or comp.kind == "structural"
-        )
+        self.results[ci]["angle_error"] = angle_error(target, got, symmetric)
         if self.constraint is not None:
             p.removeConstraint(self.constraint)
             self.constraint = None
         p.removeBody(self.held_body)
-        self.placed[ci] = world.part(comp.kind, got, 0.0, static=True)
-        world.fix_on_table(self.placed[ci], got)
         self.held_body, self.held = None, None
+        return got
+
+    def _names(self) -> dict[int, str]:
+        """Body -> the name an unplanned contact with it is reported by."""
+        world = self.world
+        names = {world.plate: "plate", world.feeder: "S0 feeder"}
+        if world.stack is not None:
+            names[world.stack] = "S1 stack"
+        names.update({b: f"component {ci}" for ci, b in self.placed.items()})
+        return names
 
     def _contacts(self, comp_i: int) -> None:
         """Record contacts deeper than the tolerance of the robot or the held part."""
@@ -275,10 +343,7 @@ class _Replay:
                 other = c[2]
                 if other == world.robot or other == held_body or c[8] > -tol:
                     continue
-                names = {world.plate: "plate", world.feeder: "S0 feeder"}
-                if world.stack is not None:
-                    names[world.stack] = "S1 stack"
-                names.update({b: f"component {ci}" for ci, b in self.placed.items()})
+                names = self._names()
                 where = who
                 if body == world.robot:
                     where = p.getJointInfo(world.robot, c[3])[12].decode() if c[3] >= 0 else "base"

@@ -232,6 +232,11 @@ class World:
         self._build_pos.append(build[:3, 3])
         self._build_quat.append(Rotation.from_matrix(build[:3, :3]).as_quat())
 
+    def unfix(self, body: int) -> None:
+        """Stop turning ``body`` with the table (a part taken off the structure)."""
+        k = self._turning.index(body)
+        del self._turning[k], self._build_pos[k], self._build_quat[k]
+
     def turn_table(self, angle: float) -> None:
         """Stand the plate and every placed part turned by ``angle`` (rad) about build z."""
         if angle == self.angle:

@@ -5,7 +5,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import Field
 
@@ -19,11 +19,18 @@ class ComponentResult(T2AModel):
 
     Errors are measured at release, before the part is fixed in place: position
     error in metres (component frame origin against its target), angle error in
-    radians modulo the part's symmetry (quarter turns about its z axis).
+    radians modulo the part's symmetry (quarter turns about its z axis). In an
+    edit's report a row is one step (``index`` the step): a ``remove`` step's
+    target is its stack pose (`t2a.EditStep.stack_pose`), and ``placed`` says the
+    part landed there.
     """
 
     index: int
     kind: str
+    action: Literal["place", "remove"] = Field(
+        default="place",
+        description="place: onto the structure; remove: off it onto its stack (edits)",
+    )
     placed: bool = True
     position_error: float = Field(default=0.0, ge=0, description="m, at release")
     angle_error: float = Field(default=0.0, ge=0, description="rad, at release")
