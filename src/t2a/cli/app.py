@@ -17,7 +17,7 @@ from typing import Any, TextIO
 from pydantic import ValidationError
 
 import t2a
-from t2a.cli import bench, design, plugins, serve, stats
+from t2a.cli import bench, design, edits, plugins, serve, stats
 from t2a.errors import StageError, T2AError, T2AWarning, validation_summary
 
 __all__ = ["main"]
@@ -25,7 +25,7 @@ __all__ = ["main"]
 Command = Callable[[argparse.Namespace], int]
 
 #: Command modules, each with ``add_parser(subparsers)``.
-COMMANDS = (design, plugins, stats, bench, serve)
+COMMANDS = (design, edits, plugins, stats, bench, serve)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -211,12 +211,12 @@ def add_parser(sub: Any) -> None:
     fb = sub.add_parser("feedback", help="revise the panels of a run in plain words")
     fb.add_argument("folder", type=Path)
     fb.add_argument("text", help='e.g. "I want panels only on the seat"')
-    fb.add_argument("--json", action="store_true")
-    fb.set_defaults(func=cmd_feedback)
-
     undo = sub.add_parser("undo", help="step a run back to its previous revision")
     undo.add_argument("folder", type=Path)
-    undo.add_argument("--json", action="store_true")
+    for cmd in (fb, undo):
+        cmd.add_argument("--json", action="store_true")
+        cmd.add_argument("--force", action="store_true", help=_FORCE_EDIT)
+    fb.set_defaults(func=cmd_feedback)
     undo.set_defaults(func=cmd_undo)
 
     sim = sub.add_parser("simulate", help="build a run's plan in the pybullet simulator")
@@ -231,6 +231,9 @@ def add_parser(sub: Any) -> None:
     exp.add_argument("--to", type=Path, help="destination file or folder (default: print it)")
     exp.add_argument("--force", action="store_true", help="export URScript of an infeasible plan")
     exp.set_defaults(func=cmd_export)
+
+
+_FORCE_EDIT = "after `t2a built`: write edit.script even if the robot check of the edit fails"
 
 
 def _report(design: Any, folder: Path, as_json: bool) -> None:
@@ -393,23 +396,27 @@ def _locked(folder: Path) -> Iterator[None]:
 
 
 def cmd_feedback(args: argparse.Namespace) -> int:
-    """`t2a feedback DIR TEXT`."""
+    """`t2a feedback DIR TEXT` (on a built run also the edit: `t2a.cli.edits.report_edit`)."""
+    from t2a.cli.edits import report_edit
+
     with _locked(args.folder):
         design = _load(args.folder)
         design.feedback(args.text)
-        design.save(args.folder)
+        design.save(args.folder, force_program=args.force)
     _report(design, args.folder, args.json)
-    return 0
+    return report_edit(design, args.folder, args.force, args.json)
 
 
 def cmd_undo(args: argparse.Namespace) -> int:
-    """`t2a undo DIR`."""
+    """`t2a undo DIR` (on a built run also the edit, as `cmd_feedback`)."""
+    from t2a.cli.edits import report_edit
+
     with _locked(args.folder):
         design = _load(args.folder)
         design.undo()
-        design.save(args.folder)
+        design.save(args.folder, force_program=args.force)
     _report(design, args.folder, args.json)
-    return 0
+    return report_edit(design, args.folder, args.force, args.json)
 
 
 def _simulate(design: Any, folder: Path, gif: Path | None) -> Any:

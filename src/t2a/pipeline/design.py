@@ -72,6 +72,11 @@ class Design:
         feasibility: the robot check of the plan (None when not run).
         simulation: the measurements of the last simulation of this plan
             (`t2a.pipeline.simulate.simulate_design`), or None.
+        built: the plan standing on the plate (`mark_built`), or None; built_revision
+            the revision it was planned at.
+        edit, edit_feasibility: the `t2a.EditPlan` from ``built`` to ``plan`` and its
+            robot check (`t2a.pipeline.edits`), or None.
+        disassembled: (`t2a.EditPlan`, `t2a.FeasibilityReport`) of `disassembly`, or None.
         timings: seconds per stage.
     """
 
@@ -88,6 +93,11 @@ class Design:
         self.stability: Any = None
         self.feasibility: Any = None
         self.simulation: dict[str, Any] | None = None
+        self.built: AssemblyPlan | None = None
+        self.built_revision: int | None = None
+        self.edit: Any = None
+        self.edit_feasibility: Any = None
+        self.disassembled: tuple[Any, Any] | None = None
         self.timings: dict[str, float] = {}
         #: the mesh as generated or loaded, before normalizing (None after `load`); the
         #: ``scale`` repair re-runs from it
@@ -279,32 +289,54 @@ class Design:
     def feedback(self, text: str, *, progress: Progress | None = None) -> Assignment:
         """Revise the panels after a person's request; the cubes stay as they are.
 
+        After `mark_built`, ``edit`` becomes the edit from the built object; an
+        edit that cannot be made raises `t2a.EditError` and changes nothing.
+
         Returns:
             The new revision (also ``design.assignment``); plan and checks are redone.
         """
         import t2a
+        from t2a.pipeline.edits import revising
 
         assert self.faces is not None
         method = self.assignment.method
-        revised = t2a.feedback(
-            self.assignment,
-            text,
-            self.faces,
-            images=self.images,
-            grid=self.grid,
-            mesh=self.mesh,
-            renderer=self.options.renderer,
-            **assigner_call(self.options, method, self._log_dir),
-        )
-        self.history.push(revised)
-        self._plan_and_check(progress or _quiet, replan=True)
+        with revising(self):
+            revised = t2a.feedback(
+                self.assignment,
+                text,
+                self.faces,
+                images=self.images,
+                grid=self.grid,
+                mesh=self.mesh,
+                renderer=self.options.renderer,
+                **assigner_call(self.options, method, self._log_dir),
+            )
+            self.history.push(revised)
+            self._plan_and_check(progress or _quiet, replan=True)
         return revised
 
     def undo(self, *, progress: Progress | None = None) -> Assignment:
-        """Step back to the previous revision and re-plan its panels."""
-        self.history.undo()
-        self._plan_and_check(progress or _quiet, replan=True)
+        """Step back to the previous revision and re-plan its panels (and edit, as `feedback`)."""
+        from t2a.pipeline.edits import revising
+
+        with revising(self):
+            self.history.undo()
+            self._plan_and_check(progress or _quiet, replan=True)
         return self.assignment
+
+    # --- a built object (`t2a.pipeline.edits`) -------------------------------------------
+    def mark_built(self) -> AssemblyPlan:
+        """Record that the current plan stands on the plate: later revisions get an edit."""
+        from t2a.pipeline.edits import mark_built
+
+        return mark_built(self)
+
+    def disassembly(self) -> tuple[Any, Any]:
+        """The (`t2a.EditPlan`, `t2a.FeasibilityReport`) that takes the built object
+        (or the current plan) back into stock; the next save writes ``disassembly.script``."""
+        from t2a.pipeline.edits import disassemble
+
+        return disassemble(self)
 
     # --- results -------------------------------------------------------------------------
     @property
@@ -340,6 +372,10 @@ class Design:
         out["feasible"] = self.feasible
         if self.repair_log:
             out["repairs"] = [r.model_dump(mode="json") for r in self.repair_log]
+        if self.built is not None:
+            from t2a.pipeline.edits import edit_summary
+
+            out["edit"] = edit_summary(self)
         if self.placement != (0.0, 0.0, 0.0):
             out["placement"] = list(self.placement)
         out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
@@ -394,9 +430,11 @@ class Design:
         (``placement`` keeps the move); ``move`` and ``drop`` push a revision of
         the assignment (its ``feedback`` says "repair: ..."), so `undo` steps
         back over them; ``scale`` replaces the grid, faces, views and history by
-        those of the smaller object. Feedback after a repair revises the
-        repaired assignment and keeps the placement; a plan that feedback makes
-        infeasible again is not repaired until `repair` is called again.
+        those of the smaller object. After `mark_built` the edit is remade for the
+        repaired plan (`t2a.EditError` when it cannot be; the repair stays). Feedback
+        after a repair revises the repaired assignment and keeps the placement; a
+        plan that feedback makes infeasible again is not repaired until `repair` is
+        called again.
 
         Returns:
             The applied `t2a.pipeline.repair.Repair` (``applied`` True), or None when
@@ -414,6 +452,9 @@ class Design:
         applied = chosen.repair.model_copy(update={"applied": True})
         self.repair_log = [applied if r is chosen.repair else r for r in self.repair_log]
         self._repair_outcomes, self._repaired_for = [], None
+        from t2a.pipeline.edits import update_edit
+
+        update_edit(self)  # a built design: the edit to the repaired plan
         return applied
 
     # --- execution -----------------------------------------------------------------------

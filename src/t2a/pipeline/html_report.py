@@ -215,6 +215,55 @@ def _robot_section(state: RunState) -> str:
     return out
 
 
+def _edit_section(state: RunState) -> str:
+    """What the edit from the built object changes, and the disassembly if one was made."""
+    from t2a.pipeline.edits import step_lines
+
+    info = state.summary.get("edit") or {}
+    b = state.built
+    out = []
+    if b.built is None:
+        out.append("<p class='muted'>Not marked built (<code>t2a built RUN</code>).</p>")
+    else:
+        out.append(f"<p>Built at revision {_e(info.get('built_revision'))}.</p>")
+    if b.edit is None and b.built is not None:
+        out.append(f"<p class='muted'>{_e(info.get('changes', 'no edit'))}</p>")
+    elif b.edit is not None:
+        out.append(
+            f"<p>{info['removed']} removed, {info['added']} added, {info['kept']} kept"
+            f" ({info['moved']} taken off and put back because they are in the way):"
+            f" {info['steps']} steps instead of {info['rebuild_steps']} to rebuild.</p>"
+        )
+        if "time_saved" in info:
+            out.append(
+                f"<p>Robot time: {info['edit_time']:.1f} s for the edit, "
+                f"{info['rebuild_time']:.1f} s to rebuild: {info['time_saved']:.1f} s saved.</p>"
+            )
+        check = b.edit_check
+        verdict = _verdict(
+            None if check is None else check.ok,
+            "the UR20 can make it",
+            "the UR20 cannot make it as planned",
+        )
+        script = "edit.script written" if b.edit_program is not None else "no edit.script"
+        out.append(f"<p>{verdict} ({script}).</p>")
+        out.append(
+            "<ol>" + "".join(f"<li>{_e(line)}</li>" for line in step_lines(b.edit)) + "</ol>"
+        )
+        notes = b.edit.operator_notes
+        if notes:
+            out.append(
+                "<p>Operator:</p><ul>" + "".join(f"<li>{_e(n)}</li>" for n in notes) + "</ul>"
+            )
+    if b.disassembly is not None and b.disassembly_check is not None:
+        out.append(
+            f"<p>Disassembly: {len(b.disassembly.steps)} steps, "
+            f"{_e(b.disassembly_check.summary().splitlines()[0])}"
+            f" ({'disassembly.script written' if b.disassembly_program else 'no script'}).</p>"
+        )
+    return "".join(out)
+
+
 def _scale_line(scale: dict[str, Any] | None) -> str:
     """The build size and why (`t2a.pipeline.scale.ScaleChoice`), or nothing when unknown."""
     if scale is None:
@@ -282,6 +331,8 @@ def render_report(state: RunState) -> str:
         "<h2>Robot</h2>",
         _robot_section(state),
     ]
+    if state.built.built is not None or state.built.disassembly is not None:
+        parts += ["<h2>Edit from the built object</h2>", _edit_section(state)]
     if summary.get("repairs"):
         parts += ["<h2>Repairs</h2>", _repairs_section(summary["repairs"])]
     if state.simulation is not None:

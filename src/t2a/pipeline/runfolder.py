@@ -17,6 +17,11 @@ A run folder holds (see ``docs/pipeline.md``)::
     simulation.json  the last simulation's measurements (after `t2a simulate`)
     vlm_log.jsonl    every model exchange (never an API key)
     parts.json       the part program the mesh was built from (generators parts, file-parts)
+    built_plan.json  the plan standing on the plate (after `t2a built`)
+    edit.json, edit_check.json, edit.script   the edit from it to the current plan, its
+                     robot check and URScript (as program.script: only when it passed)
+    disassembly.json, disassembly_check.json, disassembly.script   the same for taking
+                     the built object apart (after `t2a disassemble`)
     report.html      what a person reads
 
 Every file is serialized from one value, the design's
@@ -242,6 +247,7 @@ def _read_design(cls: type[Design], folder: Path) -> Design:
     from t2a.assembly.export import load_plan
     from t2a.models.feasibility import FeasibilityReport
     from t2a.models.stability import StabilityReport
+    from t2a.pipeline.edits import read_built
     from t2a.pipeline.repair import restore_repairs
     from t2a.pipeline.scale import ScaleChoice
     from t2a.render.views import LabelViews
@@ -277,6 +283,7 @@ def _read_design(cls: type[Design], folder: Path) -> Design:
             )
         if (folder / "simulation.json").exists():
             design.simulation = _simulation(folder)
+        read_built(design, folder, data.get("built"))  # None in folders saved before it
     except FileNotFoundError as exc:
         raise RunFolderError(
             f"{folder} is incomplete: {Path(exc.filename).name} is missing; re-run the design"

@@ -10,11 +10,12 @@ report never reads files back.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from t2a.models import AssemblyPlan, LabeledFaces, Mesh, VoxelGrid
 from t2a.models.images import Images
+from t2a.pipeline.edits import BuiltFiles
 from t2a.pipeline.options import PARTS_FILE, DesignOptions
 
 if TYPE_CHECKING:
@@ -54,6 +55,8 @@ class RunState:
         vlm_log: the model exchanges (JSON lines), or None when there were none.
         part_program: the part program the mesh was built from (``parts.json``), or
             None when the generator wrote none.
+        built: the built object, its edit and disassembly
+            (`t2a.pipeline.edits.BuiltFiles`; empty when never marked built).
     """
 
     prompt: str
@@ -74,6 +77,7 @@ class RunState:
     timings: dict[str, float]
     vlm_log: bytes | None
     part_program: bytes | None = None
+    built: BuiltFiles = field(default_factory=BuiltFiles)
 
     @property
     def assignment(self) -> Any:
@@ -113,6 +117,7 @@ class RunState:
                 self.stability.model_dump(mode="json") if self.stability is not None else None
             ),
             "feasible": self.summary["feasible"],
+            "built": self.built.design_json(),
             "summary": self.summary,
         }
 
@@ -147,6 +152,7 @@ class RunState:
             out["vlm_log.jsonl"] = self.vlm_log
         if self.part_program is not None:
             out[PARTS_FILE] = self.part_program
+        out.update(self.built.files())
         out["design.json"] = json.dumps(self.design_json(label_files), indent=1).encode("utf-8")
         return out
 
@@ -163,6 +169,7 @@ def run_state(design: Design, *, force_program: bool = False) -> RunState:
     from t2a.assembly.bom import bill_of_materials
     from t2a.assembly.export import render_assembly
     from t2a.errors import RunFolderError
+    from t2a.pipeline.edits import built_files
     from t2a.pipeline.program import program_text
 
     if design.grid is None or design.faces is None or design.plan is None:
@@ -190,4 +197,5 @@ def run_state(design: Design, *, force_program: bool = False) -> RunState:
         timings=dict(design.timings),
         vlm_log=design.vlm_log.read_bytes() if design.vlm_log.exists() else None,
         part_program=(design.part_program.read_bytes() if design.part_program.exists() else None),
+        built=built_files(design, force_program=force_program),
     )

@@ -50,6 +50,13 @@ T2A_FILES = (
     "simulation.json",
     "vlm_log.jsonl",
     "parts.json",
+    "built_plan.json",
+    "edit.json",
+    "edit_check.json",
+    "edit.script",
+    "disassembly.json",
+    "disassembly_check.json",
+    "disassembly.script",
     "report.html",
     ".*.tmp",  # a write_atomic temporary left by a killed write
 )
