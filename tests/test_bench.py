@@ -99,6 +99,15 @@ def test_heuristic_beats_rule_beats_random_on_the_builtin_objects():
 
 
 @pytest.mark.slow
+def test_workers_run_in_a_process_that_has_solved_a_stability_program():
+    # HiGHS keeps a thread pool once it has solved; a forked worker of such a process hung
+    # in its first solve (a notebook that made a design, then ran the benchmark).
+    t2a.Design.from_prompt("a stool", cubes=5, check_robot=False, loads="none")
+    results = run_bench(None, ("rule",), workers=2, check_robot=False, image_size=128)
+    assert len(results) == len(load_manifest().objects) and not [r for r in results if r.error]
+
+
+@pytest.mark.slow
 def test_cli_bench_on_the_shared_meshes(shared_meshes, tmp_path, capsys):
     code = main(
         [

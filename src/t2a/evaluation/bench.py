@@ -11,6 +11,7 @@ the robot check runs) and the time per stage. Jobs run in several processes
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
 import warnings
 from collections.abc import Callable, Sequence
@@ -129,7 +130,10 @@ def run_bench(
             results.append(_job(j))
             report(len(results), len(jobs), results[-1])
         return results
-    with ProcessPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
+    # Spawned, not forked: a process that has solved a stability program holds HiGHS's
+    # thread pool, and a forked child of it hangs in its first solve.
+    spawn = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=spawn) as pool:
         futures = {pool.submit(_job, j): i for i, j in enumerate(jobs)}
         slots: list[BenchResult | None] = [None] * len(jobs)
         for done, future in enumerate(as_completed(futures), start=1):
