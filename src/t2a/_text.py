@@ -46,6 +46,7 @@ __all__ = [
     "find_phrases",
     "label_text",
     "singular",
+    "slug",
     "tokens",
 ]
 
@@ -124,6 +125,20 @@ def _clean_input(
     if not cleaned:
         raise error(f"the {what} is empty; {empty}")
     return cleaned
+
+
+def slug(text: str) -> str:
+    """A run folder name from a prompt: its first six words, lower case, joined by
+    hyphens ("Make me a chair!" -> ``make-me-a-chair``; ``design`` when none).
+
+    Raises:
+        PromptError: the text is not valid Unicode (see `clean_text`).
+    """
+    from t2a.errors import PromptError
+
+    text = clean_text(text, what="prompt", error=PromptError)
+    words = "".join(ch.lower() if ch.isalnum() else " " for ch in text).split()
+    return "-".join(words[:6]) or "design"
 
 
 def label_text(name: str) -> str:

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from t2a._files import write_atomic
+from t2a._text import slug
 from t2a.errors import T2AError
 
 #: Exit code of `t2a run` when the plan is made but the robot cannot build it.
@@ -64,15 +65,6 @@ class _Progress:
         """Clear the progress bar, so that what follows starts on a clean line."""
         if not self.quiet:
             self._clear()
-
-
-def _slug(text: str) -> str:
-    from t2a._text import clean_text
-    from t2a.errors import PromptError
-
-    text = clean_text(text, what="prompt", error=PromptError)
-    words = "".join(ch.lower() if ch.isalnum() else " " for ch in text).split()
-    return "-".join(words[:6]) or "design"
 
 
 #: ``t2a run`` flags whose help lists the installed backends: flag dest -> backend kind.
@@ -322,7 +314,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from t2a.pipeline.design import Design
     from t2a.pipeline.runfolder import check_target
 
-    folder = args.out or Path("runs") / _slug(args.prompt)
+    folder = args.out or Path("runs") / slug(args.prompt)
     check_target(folder, force=args.force)  # before minutes of work, not after
 
     options: dict[str, Any] = {

@@ -156,9 +156,9 @@ def run_folder(runs_dir: Path, name: str) -> Path:
 def new_run_folder(runs_dir: Path, prompt: str) -> Path:
     """A new, empty folder for a run of ``prompt``: its words, numbered when taken
     (``make-me-a-chair``, ``make-me-a-chair-2``, ...)."""
-    from t2a.cli.design import _slug
+    from t2a._text import slug
 
-    base = _slug(prompt)
+    base = slug(prompt)
     runs_dir.mkdir(parents=True, exist_ok=True)
     for n in range(1, 10_000):
         folder = runs_dir / (base if n == 1 else f"{base}-{n}")
