@@ -11,7 +11,6 @@ reads it back to continue the conversation.
 
 from __future__ import annotations
 
-import html
 import shutil
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -347,39 +346,10 @@ class Design:
         return bool(self.feasibility.ok)
 
     def summary(self) -> dict[str, Any]:
-        """The headline numbers of the run, JSON-ready."""
-        out: dict[str, Any] = {"prompt": self.prompt}
-        if self.grid is not None:
-            out["cubes"] = self.grid.count
-        out["scale"] = None if self.scale is None else self.scale.model_dump(mode="json")
-        if self.faces is not None:
-            out["labels"] = len(self.faces.labels)
-        if self.history is not None:
-            a = self.assignment
-            out.update(
-                revision=a.revision,
-                method=a.method,
-                panel_labels=list(a.labels),
-                parts=list(a.parts),
-            )
-        if self.plan is not None:
-            out["components"] = len(self.plan.components)
-            out["panels"] = int((self.plan.types == 1).sum())
-        if self.stability is not None:
-            out["stable"] = bool(self.stability.stable)
-            out["holds_loads"] = bool(self.stability.holds_loads)
-            out["load_cases"] = {c.name: bool(c.stable) for c in self.stability.load_cases}
-        out["feasible"] = self.feasible
-        if self.repair_log:
-            out["repairs"] = [r.model_dump(mode="json") for r in self.repair_log]
-        if self.built is not None:
-            from t2a.pipeline.edits import edit_summary
+        """The headline numbers of the run, JSON-ready (`t2a.pipeline.summary`)."""
+        from t2a.pipeline.summary import design_summary
 
-            out["edit"] = edit_summary(self)
-        if self.placement != (0.0, 0.0, 0.0):
-            out["placement"] = list(self.placement)
-        out["timings"] = {k: round(v, 4) for k, v in self.timings.items()}
-        return out
+        return design_summary(self)
 
     def repairs(
         self,
@@ -557,25 +527,9 @@ class Design:
         return open_viewer(self, browser=browser)
 
     def _repr_html_(self) -> str:
-        from t2a.pipeline.html_report import data_uri
-        from t2a.view import viewer_html
+        from t2a.pipeline.summary import notebook_html
 
-        s = self.summary()
-        rows = "".join(
-            f"<tr><th style='text-align:left'>{html.escape(str(k))}</th>"
-            f"<td>{html.escape(str(v))}</td></tr>"
-            for k, v in s.items()
-            if k != "timings"
-        )
-        pics = ""
-        if self.images is not None:
-            pics = "".join(
-                f"<img src='{data_uri(png)}' style='width:32%;margin:0.5%' alt='view'>"
-                for png in (self.images.view, *self.images.labels)
-            )
-        planned = self.plan is not None and bool(self.plan.components)
-        view = viewer_html(self, height=480) if planned else ""
-        return f"<div>{view}<div>{pics}</div><table>{rows}</table></div>"
+        return notebook_html(self)
 
 
 def _checked_options(options: dict[str, Any]) -> DesignOptions:
