@@ -134,7 +134,7 @@ def test_the_log_replays_offline_bit_for_bit(name: str, tmp_path: Path) -> None:
         live = t2a.generate("a dog house", generator="parts", **options(name, server, log=log))
     entries = t2a.providers.read_log(log)
     assert [e.task for e in entries] == ["program", "program"]
-    assert all(KEYS[name] not in log.read_text() for _ in (0,))
+    assert KEYS[name] not in log.read_text()
     replayed = t2a.generate(
         "a dog house", generator="parts", provider="replay", recording=log, model="m-1"
     )
